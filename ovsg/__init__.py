@@ -1,0 +1,63 @@
+"""ovsg: context-aware entity grounding with open-vocabulary 3D scene graphs.
+
+    import ovsg
+    scene = ovsg.load_scene("demo")
+    results = ovsg.Grounder(scene).ground("target @ cup; zoro {agent} -- likes [abstract] -- cup")
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from ovsg.encoders import ENCODERS, TextEncoder, create_encoder
+from ovsg.encoders.encoder_set import EncoderConfig, EncoderSet
+from ovsg.graph.scene_graph import Node, Relation, SceneGraph
+from ovsg.graph.types import register_node_type, register_relation_type
+from ovsg.grounding.config import GroundingConfig
+from ovsg.grounding.engine import Grounder, GroundingError, GroundingResult
+from ovsg.query.dsl import DSLError, format_dsl, parse_dsl
+from ovsg.query.graph import QueryEdge, QueryGraph, QueryNode
+from ovsg.scenes import SceneFileError, SceneSpec, load_scene_spec
+from ovsg.scorers import SCORERS
+from ovsg.spatial.scorer import SPATIAL_SCORERS, SpatialScorer
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "ENCODERS",
+    "SCORERS",
+    "SPATIAL_SCORERS",
+    "DSLError",
+    "EncoderConfig",
+    "EncoderSet",
+    "Grounder",
+    "GroundingConfig",
+    "GroundingError",
+    "GroundingResult",
+    "Node",
+    "QueryEdge",
+    "QueryGraph",
+    "QueryNode",
+    "Relation",
+    "SceneFileError",
+    "SceneGraph",
+    "SceneSpec",
+    "SpatialScorer",
+    "TextEncoder",
+    "create_encoder",
+    "format_dsl",
+    "load_scene",
+    "load_scene_spec",
+    "parse_dsl",
+    "register_node_type",
+    "register_relation_type",
+]
+
+
+def load_scene(
+    source: str | Path,
+    encoders: EncoderSet | None = None,
+    data_root: str | Path | None = None,
+) -> SceneGraph:
+    """Load and encode a scene: a scene JSON file, ``scannet:<scene_id>`` or ``demo``."""
+    return load_scene_spec(source, data_root).build(encoders or EncoderSet.from_config())

@@ -1,0 +1,136 @@
+"""The ``ovsg`` command line: ground, show, bench.
+
+Every user-facing failure (bad file, bad query, unknown method) ends as one line
+on stderr and exit code 2; tracebacks are for bugs only.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import logging
+import sys
+from collections.abc import Sequence
+from typing import Any
+
+from ovsg.grounding.config import GroundingConfig
+
+log = logging.getLogger("ovsg")
+
+METHODS = ("likelihood", "jaccard", "simpson", "semantic")
+
+
+def _add_scene_args(p: argparse.ArgumentParser) -> None:
+    p.add_argument("scene", metavar="SCENE", help="scene JSON file, scannet:<scene_id>, or 'demo'")
+    p.add_argument("--data-root", default=None, help="folder holding scannet/ (default: $OVSG_DATA_ROOT or ../shared/data)")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="ovsg", description="Context-aware entity grounding with open-vocabulary 3D scene graphs.")
+    parser.add_argument("-v", "--verbose", action="store_true", help="log progress and warnings")
+    sub = parser.add_subparsers(dest="command", required=True)
+
+    ground = sub.add_parser("ground", help="find the entity a query refers to")
+    _add_scene_args(ground)
+    ground.add_argument("query", metavar="QUERY", help="the query in the DSL ('target @ cup; cup -- on -- table'; ';' separates lines)")
+    ground.add_argument("--dsl", action="store_true", help="the query is DSL text (the only form until a natural-language parser is installed)")
+    ground.add_argument("--method", default="likelihood", choices=METHODS)
+    ground.add_argument("--spatial-scorer", default="rules", help="spatial relation scorer (default: rules)")
+    ground.add_argument("--frame", default="world", choices=("world", "anchor"), help="frame of left/right/front/behind")
+    ground.add_argument("--top-k", type=int, default=5)
+    ground.add_argument("--json", action="store_true", help="print JSON")
+
+    show = sub.add_parser("show", help="summarise a scene")
+    _add_scene_args(show)
+    show.add_argument("--json", action="store_true")
+
+    bench = sub.add_parser("bench", help="measure graph build and match latency")
+    bench.add_argument("--sizes", type=int, nargs="+", default=[100, 1000, 10000], help="synthetic scene sizes (objects)")
+    bench.add_argument("--queries", type=int, default=50, help="queries per scene")
+    bench.add_argument("--seed", type=int, default=0)
+    bench.add_argument("--data-root", default=None, help="for the ScanNet scene row (skipped when the data is absent)")
+    bench.add_argument("--json", action="store_true")
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    logging.basicConfig(level=logging.INFO if args.verbose else logging.WARNING, format="%(levelname)s %(name)s: %(message)s")
+    try:
+        if args.command == "ground":
+            return _ground(args)
+        if args.command == "show":
+            return _show(args)
+        return _bench(args)
+    except (ValueError, FileNotFoundError) as err:
+        print(f"ovsg: error: {err}", file=sys.stderr)
+        return 2
+
+
+def _ground(args: argparse.Namespace) -> int:
+    import ovsg
+
+    config = GroundingConfig(method=args.method, spatial_scorer=args.spatial_scorer, frame=args.frame, top_k=args.top_k)
+    query = ovsg.parse_dsl(args.query)
+    graph = ovsg.load_scene(args.scene, data_root=args.data_root)
+    results = ovsg.Grounder(graph, config).ground(query)
+    if args.json:
+        doc = {
+            "query": args.query,
+            "graph": ovsg.format_dsl(query.star()),
+            "method": args.method,
+            "results": [r.to_dict() for r in results],
+        }
+        print(json.dumps(doc, indent=2))
+        return 0
+    print("query graph:\n  " + ovsg.format_dsl(query.star()).replace("\n", "\n  "))
+    print(f"method: {args.method}   scene: {graph.name}")
+    for rank, r in enumerate(results, start=1):
+        print(f"{rank}. {r.node.text} (id {r.node.id})  score {r.score:.4f}  box min {_fmt(r.node.box[:3])} max {_fmt(r.node.box[3:])}")
+        for e in r.explanation["edges"]:
+            m = e["matched"]
+            what = "no match" if m is None else (
+                f"{m['label']} (id {m['id']}) via {e['relation']}: node {e['node_likelihood']:.3f}, edge {e['edge_likelihood']:.3f}"
+            )
+            print(f"     {e['query']}  ->  {what}")
+    return 0
+
+
+def _show(args: argparse.Namespace) -> int:
+    import ovsg
+
+    summary = ovsg.load_scene(args.scene, data_root=args.data_root).summary()
+    if args.json:
+        print(json.dumps(summary, indent=2))
+        return 0
+    print(f"scene {summary['name']}: {summary['nodes']} nodes")
+    by_type: dict[str, dict[str, int]] = summary["by_type"]  # type: ignore[assignment]
+    for type_name, labels in by_type.items():
+        print(f"  {type_name} ({sum(labels.values())}): " + ", ".join(f"{k} x{v}" if v > 1 else k for k, v in labels.items()))
+    relations: list[str] = summary["relations"]  # type: ignore[assignment]
+    print(f"  relations ({len(relations)}):")
+    for rel in relations:
+        print(f"    {rel}")
+    return 0
+
+
+def _bench(args: argparse.Namespace) -> int:
+    from ovsg.bench import run_benchmark
+
+    report: dict[str, Any] = run_benchmark(sizes=args.sizes, queries=args.queries, seed=args.seed, data_root=args.data_root)
+    if args.json:
+        print(json.dumps(report, indent=2))
+        return 0
+    print(f"encoders loaded in {report['encoder_load_s']:.2f} s")
+    print(f"{'scene':<28}{'objects':>8}{'build ms':>10}{'match p50 ms':>14}{'match p95 ms':>14}")
+    for row in report["rows"]:
+        print(f"{row['scene']:<28}{row['objects']:>8}{row['build_ms']:>10.1f}{row['p50_ms']:>14.2f}{row['p95_ms']:>14.2f}")
+    return 0
+
+
+def _fmt(v: Any) -> str:
+    return "[" + ", ".join(f"{x:.2f}" for x in v) + "]"
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,96 @@
+"""The text-encoder interface and the per-process cache every encoder goes through.
+
+Every feature in a scene or query graph is a unit vector from some ``TextEncoder``;
+distances are ``1 - dot`` between vectors of the same encoder (METHOD.md).
+"""
+
+from __future__ import annotations
+
+import logging
+from abc import ABC, abstractmethod
+from collections.abc import Sequence
+
+import numpy as np
+
+from ovsg.registry import Registry
+
+log = logging.getLogger(__name__)
+
+ENCODERS: Registry[type[TextEncoder]] = Registry("encoder")
+
+
+class TextEncoder(ABC):
+    """Maps strings to unit-norm float32 vectors, encoding each distinct string once.
+
+    Subclasses implement ``_encode_batch``; callers use ``encode``, which serves
+    repeated strings from an in-process cache (scene graphs repeat labels a lot,
+    and queries repeat across a benchmark).
+    """
+
+    #: Stable identifier of the weights, e.g. ``"minilm:all-MiniLM-L6-v2"``; stored in checkpoints.
+    encoder_id: str
+    #: Feature dimension D.
+    dim: int
+
+    def __init__(self) -> None:
+        self._cache: dict[str, np.ndarray] = {}
+
+    @abstractmethod
+    def _encode_batch(self, texts: list[str]) -> np.ndarray:
+        """Encode distinct, non-empty strings.
+
+        Shapes:
+            returns: (len(texts), dim), float32, rows of unit norm (or zero when nothing is known).
+        """
+
+    def encode(self, texts: Sequence[str]) -> np.ndarray:
+        """Encode strings, reusing cached vectors.
+
+        Shapes:
+            returns: (len(texts), dim) float32.
+        """
+        if isinstance(texts, str):
+            raise TypeError("encode() takes a sequence of strings, not one string")
+        missing = sorted({t for t in texts if t not in self._cache})
+        if missing:
+            empty = [t for t in missing if not t.strip()]
+            if empty:
+                raise ValueError(f"{self.encoder_id}: cannot encode an empty string")
+            vectors = np.asarray(self._encode_batch(missing), dtype=np.float32)
+            if vectors.shape != (len(missing), self.dim):
+                raise RuntimeError(
+                    f"{self.encoder_id} returned shape {vectors.shape}, expected {(len(missing), self.dim)}"
+                )
+            for text, vector in zip(missing, vectors):
+                self._cache[text] = vector
+        if not texts:
+            return np.zeros((0, self.dim), dtype=np.float32)
+        return np.stack([self._cache[t] for t in texts])
+
+    def encode_one(self, text: str) -> np.ndarray:
+        """Shapes: returns (dim,)."""
+        return self.encode([text])[0]
+
+
+def unit_rows(x: np.ndarray) -> np.ndarray:
+    """Scale rows to unit norm; all-zero rows stay zero (an encoder that knows nothing)."""
+    x = np.asarray(x, dtype=np.float32)
+    norms = np.linalg.norm(x, axis=-1, keepdims=True)
+    return np.divide(x, norms, out=np.zeros_like(x), where=norms > 0)
+
+
+_INSTANCES: dict[tuple[str, tuple[tuple[str, str], ...]], TextEncoder] = {}
+
+
+def create_encoder(name: str, **options: str) -> TextEncoder:
+    """Build (once per process) the encoder registered as ``name`` with string options.
+
+    The same ``(name, options)`` always returns the same instance, so its cache and
+    its loaded weights are shared by every graph and query in the process.
+    """
+    cls = ENCODERS.get(name)
+    key = (cls.__name__, tuple(sorted(options.items())))
+    if key not in _INSTANCES:
+        log.info("loading encoder %s %s", name, options or "")
+        _INSTANCES[key] = cls(**options)
+    return _INSTANCES[key]

@@ -1,0 +1,49 @@
+"""Settings of the grounding engine (the paper's sigma/eps plus our proposal limits)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Literal
+
+from ovsg.spatial.frames import FrameName
+
+
+@dataclass(frozen=True)
+class GroundingConfig:
+    #: Graph scorer: likelihood (OVSG-L), jaccard (OVSG-J), simpson (OVSG-S) or semantic (no context).
+    method: str = "likelihood"
+    #: Spatial scorer for spatial relations: "rules" (geometric baseline) or a trained SRP.
+    spatial_scorer: str = "rules"
+    #: Frame for left/right/front/behind: world axes, or the anchor's own facing frame where known.
+    frame: FrameName = "world"
+    #: Likelihood temperatures: L = exp(-dist / sigma).
+    sigma_v: float = 1.0
+    sigma_e: float = 2.0
+    #: Match thresholds on distances for Jaccard / Szymkiewicz-Simpson.
+    eps_v: float = 0.35
+    eps_e: float = 0.5
+    #: Candidates: nodes of the target's type within this distance of the best name match ...
+    candidate_margin: float = 0.15
+    #: ... at most this many.
+    max_candidates: int = 256
+    #: Reference entities: scene nodes within this distance of the best match of their query name ...
+    anchor_margin: float = 0.3
+    #: ... of which each candidate pairs with its nearest this many.
+    neighbour_k: int = 16
+    top_k: int = 5
+
+    def __post_init__(self) -> None:
+        for name in ("sigma_v", "sigma_e", "eps_v", "eps_e"):
+            if not getattr(self, name) > 0:
+                raise ValueError(f"GroundingConfig.{name} must be positive, got {getattr(self, name)}")
+        for name in ("candidate_margin", "anchor_margin"):
+            if getattr(self, name) < 0:
+                raise ValueError(f"GroundingConfig.{name} must be >= 0, got {getattr(self, name)}")
+        for name in ("max_candidates", "neighbour_k", "top_k"):
+            if getattr(self, name) < 1:
+                raise ValueError(f"GroundingConfig.{name} must be >= 1, got {getattr(self, name)}")
+        if self.frame not in ("world", "anchor"):
+            raise ValueError(f"GroundingConfig.frame must be 'world' or 'anchor', got {self.frame!r}")
+
+
+Method = Literal["likelihood", "jaccard", "simpson", "semantic"]

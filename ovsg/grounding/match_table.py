@@ -1,0 +1,69 @@
+"""Everything the graph scorers need about one query in one scene, as flat arrays.
+
+For each query neighbour k the table holds every (candidate, scene node) pair that
+could play it, with the node distance and the edge distance of that pair; a graph
+scorer reduces these to one score per candidate without touching the scene again.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ovsg.query.graph import Neighbour
+
+
+@dataclass
+class EdgePairs:
+    """The pairs that could play one query neighbour.
+
+    Shapes:
+        owner: (P,) position of the candidate in ``MatchTable.candidates``;
+        scene_node: (P,) scene node index; node_dist, edge_dist: (P,);
+        relation: (P,) index into the scene's relation table of the edge's type, -1 for a pose pair.
+    """
+
+    neighbour: Neighbour
+    owner: np.ndarray
+    scene_node: np.ndarray
+    node_dist: np.ndarray
+    edge_dist: np.ndarray
+    relation: np.ndarray
+
+
+@dataclass
+class MatchTable:
+    """Shapes: candidates (C,) scene node indices; target_dist (C,); one ``EdgePairs`` per query neighbour."""
+
+    candidates: np.ndarray
+    target_dist: np.ndarray
+    edges: list[EdgePairs]
+
+    def subgraph_sizes(self) -> np.ndarray:
+        """|S_s| of each candidate's local subgraph: itself plus each distinct neighbour and its edge."""
+        c = len(self.candidates)
+        if not self.edges:
+            return np.ones(c)
+        owners = np.concatenate([e.owner for e in self.edges])
+        nodes = np.concatenate([e.scene_node for e in self.edges])
+        distinct = np.unique(np.stack([owners, nodes]), axis=1)[0] if len(owners) else owners
+        return 1.0 + 2.0 * np.bincount(distinct, minlength=c)
+
+
+def segment_argmax(owner: np.ndarray, values: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray]:
+    """Per owner, the largest value and its position; owners with no entry get (0, -1).
+
+    Shapes:
+        owner: (P,) in [0, n), values: (P,) -> best: (n,), position: (n,)
+    """
+    best = np.zeros(n)
+    position = np.full(n, -1, dtype=np.int64)
+    if len(owner):
+        order = np.lexsort((-values, owner))
+        first = np.ones(len(order), dtype=bool)
+        first[1:] = owner[order][1:] != owner[order][:-1]
+        winners = order[first]
+        best[owner[winners]] = values[winners]
+        position[owner[winners]] = winners
+    return best, position

@@ -1,0 +1,76 @@
+"""The query DSL of METHOD.md, parsed and printed (a round trip gives the same graph).
+
+    target @ cup {object}
+    zoro {agent} -- like [abstract] -- cup {object}
+    cup {object} -- right to [spatial] -- espresso machine {object}
+
+Lines may also be separated by ``;`` (handy on a command line); ``#`` starts a comment.
+``{type}`` defaults to ``object`` and ``[type]`` to ``spatial``; ``{user}`` means an agent.
+"""
+
+from __future__ import annotations
+
+import re
+
+from ovsg.query.graph import QueryEdge, QueryGraph, QueryNode
+
+_NODE = r"\s*(?P<{0}>[^{{}}\[\]@;#]+?)\s*(?:\{{\s*(?P<{0}_type>[^{{}}]+?)\s*\}})?\s*"
+_TARGET_RE = re.compile(r"^\s*target\s*@" + _NODE.format("node") + "$", re.IGNORECASE)
+_EDGE_RE = re.compile(
+    "^" + _NODE.format("subj") + r"--\s*(?P<phrase>[^\[\]{}]+?)\s*(?:\[\s*(?P<rtype>[^\[\]]+?)\s*\])?\s*--"
+    + _NODE.format("obj") + "$"
+)
+TARGET_FORM = "target @ NAME {TYPE}"
+EDGE_FORM = "NAME {TYPE} -- PHRASE [TYPE] -- NAME {TYPE}"
+
+
+class DSLError(ValueError):
+    """A query in the DSL that does not parse; the message gives the line and what was expected."""
+
+
+def parse_dsl(text: str) -> QueryGraph:
+    """Parse DSL text into a ``QueryGraph`` (not yet reduced to a star)."""
+    target: QueryNode | None = None
+    edges: list[QueryEdge] = []
+    lines = [part for raw in text.splitlines() for part in raw.split(";")]
+    for number, raw in enumerate(lines, start=1):
+        line = raw.split("#", 1)[0].strip()
+        if not line:
+            continue
+        try:
+            if line.lower().startswith("target") and "@" in line:
+                match = _TARGET_RE.match(line)
+                if not match:
+                    raise DSLError(f"expected '{TARGET_FORM}', got {line!r}")
+                if target is not None:
+                    raise DSLError("a query has one target line; this is the second")
+                target = _node(match, "node")
+                continue
+            match = _EDGE_RE.match(line)
+            if not match:
+                raise DSLError(f"expected '{TARGET_FORM}' or '{EDGE_FORM}', got {line!r}")
+            edges.append(
+                QueryEdge(_node(match, "subj"), match["phrase"], _node(match, "obj"), match["rtype"] or "spatial")
+            )
+        except ValueError as err:
+            raise DSLError(f"line {number}: {err}") from None
+    if target is None:
+        raise DSLError(f"the query has no target line; start with '{TARGET_FORM}'")
+    return QueryGraph(target, tuple(edges))
+
+
+def format_dsl(graph: QueryGraph) -> str:
+    """The DSL text of a graph, one line per element, every type written out."""
+    lines = [f"target @ {_fmt_node(graph.target)}"]
+    lines += [
+        f"{_fmt_node(e.subject)} -- {e.phrase} [{e.type}] -- {_fmt_node(e.object)}" for e in graph.edges
+    ]
+    return "\n".join(lines)
+
+
+def _node(match: re.Match[str], group: str) -> QueryNode:
+    return QueryNode(match[group], match[f"{group}_type"] or "object")
+
+
+def _fmt_node(node: QueryNode) -> str:
+    return f"{node.name} {{{node.type}}}"

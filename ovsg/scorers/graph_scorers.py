@@ -1,0 +1,83 @@
+"""The paper's graph similarities (OVSG-L, -J, -S) and the context-free semantic baseline.
+
+Each scorer maps a ``MatchTable`` to one score per candidate and, per query
+neighbour, the pair that realised it (for the explanation).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from ovsg.grounding.config import GroundingConfig
+from ovsg.grounding.match_table import MatchTable, segment_argmax
+from ovsg.registry import Registry
+
+
+@dataclass
+class ScoredCandidates:
+    """Shapes: scores (C,); best_pair: one (C,) array per query neighbour (position in its pairs, -1 none)."""
+
+    scores: np.ndarray
+    best_pair: list[np.ndarray]
+
+
+GraphScorer = Callable[[MatchTable, GroundingConfig], ScoredCandidates]
+SCORERS: Registry[GraphScorer] = Registry("grounding method")
+
+
+@SCORERS.register("likelihood")
+def likelihood(table: MatchTable, cfg: GroundingConfig) -> ScoredCandidates:
+    """OVSG-L: L(target) * prod_k max_j L(v_k, v_j) L(e_k, e_cj)."""
+    c = len(table.candidates)
+    scores = np.exp(-table.target_dist / cfg.sigma_v)
+    best_pair = []
+    for edge in table.edges:
+        pair = np.exp(-edge.node_dist / cfg.sigma_v) * np.exp(-edge.edge_dist / cfg.sigma_e)
+        best, position = segment_argmax(edge.owner, pair, c)
+        scores = scores * best
+        best_pair.append(position)
+    return ScoredCandidates(scores, best_pair)
+
+
+def _matched_elements(table: MatchTable, cfg: GroundingConfig) -> tuple[np.ndarray, list[np.ndarray]]:
+    """|I|: query elements (nodes and edges) whose best distance is under eps, per candidate."""
+    c = len(table.candidates)
+    matched = (table.target_dist < cfg.eps_v).astype(np.float64)
+    best_pair = []
+    for edge in table.edges:
+        node_ok = edge.node_dist < cfg.eps_v
+        count = node_ok.astype(np.float64) + (node_ok & (edge.edge_dist < cfg.eps_e))
+        best_count, _ = segment_argmax(edge.owner, count, c)
+        # among pairs with the best count, the explanation names the closest one
+        closeness = count - 1e-3 * np.minimum(edge.node_dist + edge.edge_dist, 10.0)
+        _, position = segment_argmax(edge.owner, closeness, c)
+        matched = matched + best_count
+        best_pair.append(position)
+    return matched, best_pair
+
+
+def _query_size(table: MatchTable) -> float:
+    return 1.0 + 2.0 * len(table.edges)
+
+
+@SCORERS.register("jaccard")
+def jaccard(table: MatchTable, cfg: GroundingConfig) -> ScoredCandidates:
+    """OVSG-J: |I| / (|S_q| + |S_s| - |I|)."""
+    matched, best_pair = _matched_elements(table, cfg)
+    return ScoredCandidates(matched / (_query_size(table) + table.subgraph_sizes() - matched), best_pair)
+
+
+@SCORERS.register("simpson")
+def simpson(table: MatchTable, cfg: GroundingConfig) -> ScoredCandidates:
+    """OVSG-S (Szymkiewicz-Simpson overlap): |I| / min(|S_q|, |S_s|)."""
+    matched, best_pair = _matched_elements(table, cfg)
+    return ScoredCandidates(matched / np.minimum(_query_size(table), table.subgraph_sizes()), best_pair)
+
+
+@SCORERS.register("semantic")
+def semantic(table: MatchTable, cfg: GroundingConfig) -> ScoredCandidates:
+    """The context-free baseline (the paper's "OVIR-3D" row): the target's name match alone."""
+    return ScoredCandidates(np.exp(-table.target_dist / cfg.sigma_v), [np.full(len(table.candidates), -1) for _ in table.edges])

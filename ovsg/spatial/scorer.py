@@ -1,0 +1,71 @@
+"""Spatial scorers: the likelihood that a relation phrase describes a pose pair.
+
+The grounding engine expresses every (subject, anchor) pair in its reference frame
+and asks a ``SpatialScorer`` for one batch of likelihoods; the trained SRP and the
+geometric-rule baseline are interchangeable behind this interface.
+"""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+
+import numpy as np
+
+from ovsg.graph.box import box_gap
+from ovsg.registry import Registry
+from ovsg.spatial.keywords import base_relations_of
+from ovsg.spatial.rules import DIRECTIONAL, margin
+
+
+class SpatialScorer(ABC):
+    """Scores "subject <phrase> anchor" for a batch of pose pairs given in one frame each."""
+
+    name: str
+
+    @abstractmethod
+    def score(self, phrase: str, subject: np.ndarray, anchor: np.ndarray) -> np.ndarray:
+        """Likelihood in [0, 1] that ``phrase`` describes each pair.
+
+        Shapes:
+            subject: (M, 6), anchor: (M, 6) boxes in the pair's frame -> (M,)
+        """
+
+    def check_phrase(self, phrase: str) -> None:
+        """Raise ``ValueError`` early when the scorer cannot read ``phrase`` at all."""
+
+
+SPATIAL_SCORERS: Registry[type[SpatialScorer]] = Registry("spatial scorer")
+
+
+@SPATIAL_SCORERS.register("rules")
+class GeometricRuleScorer(SpatialScorer):
+    """The geometric-rule baseline: keyword reading of the phrase, soft margins of the base rules.
+
+    Each asserted base relation contributes ``sigmoid(margin / temperature)``; a
+    directional relation is also discounted by the gap between the boxes, so that of
+    two cups left of a machine the one next to it is preferred.
+    """
+
+    name = "rules"
+
+    def __init__(self, temperature: float = 0.05, proximity_scale: float = 3.0) -> None:
+        if temperature <= 0 or proximity_scale <= 0:
+            raise ValueError("temperature and proximity_scale must be positive")
+        self.temperature = temperature
+        self.proximity_scale = proximity_scale
+
+    def check_phrase(self, phrase: str) -> None:
+        base_relations_of(phrase)
+
+    def score(self, phrase: str, subject: np.ndarray, anchor: np.ndarray) -> np.ndarray:
+        relations = base_relations_of(phrase)
+        p = np.ones(len(subject))
+        for rel in relations:
+            p *= _sigmoid(margin(rel, subject, anchor) / self.temperature)
+        if any(rel in DIRECTIONAL for rel in relations):
+            p *= np.exp(-box_gap(subject, anchor) / self.proximity_scale)
+        return p
+
+
+def _sigmoid(x: np.ndarray) -> np.ndarray:
+    return 0.5 * (1.0 + np.tanh(0.5 * x))
