@@ -1,8 +1,8 @@
 """ovsg: context-aware entity grounding with open-vocabulary 3D scene graphs.
 
-    import ovsg
-    scene = ovsg.load_scene("demo")
-    results = ovsg.Grounder(scene).ground("target @ cup; zoro {agent} -- likes [abstract] -- cup")
+import ovsg
+scene = ovsg.load_scene("demo")
+results = ovsg.Grounder(scene).ground("target @ cup; zoro {agent} -- likes [abstract] -- cup")
 """
 
 from __future__ import annotations

@@ -22,21 +22,33 @@ METHODS = ("likelihood", "jaccard", "simpson", "semantic")
 
 def _add_scene_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("scene", metavar="SCENE", help="scene JSON file, scannet:<scene_id>, or 'demo'")
-    p.add_argument("--data-root", default=None, help="folder holding scannet/ (default: $OVSG_DATA_ROOT or ../shared/data)")
+    p.add_argument(
+        "--data-root", default=None, help="folder holding scannet/ (default: $OVSG_DATA_ROOT or ../shared/data)"
+    )
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="ovsg", description="Context-aware entity grounding with open-vocabulary 3D scene graphs.")
+    parser = argparse.ArgumentParser(
+        prog="ovsg", description="Context-aware entity grounding with open-vocabulary 3D scene graphs."
+    )
     parser.add_argument("-v", "--verbose", action="store_true", help="log progress and warnings")
     sub = parser.add_subparsers(dest="command", required=True)
 
     ground = sub.add_parser("ground", help="find the entity a query refers to")
     _add_scene_args(ground)
-    ground.add_argument("query", metavar="QUERY", help="the query in the DSL ('target @ cup; cup -- on -- table'; ';' separates lines)")
-    ground.add_argument("--dsl", action="store_true", help="the query is DSL text (the only form until a natural-language parser is installed)")
+    ground.add_argument(
+        "query", metavar="QUERY", help="the query in the DSL ('target @ cup; cup -- on -- table'; ';' separates lines)"
+    )
+    ground.add_argument(
+        "--dsl",
+        action="store_true",
+        help="the query is DSL text (the only form until a natural-language parser is installed)",
+    )
     ground.add_argument("--method", default="likelihood", choices=METHODS)
     ground.add_argument("--spatial-scorer", default="rules", help="spatial relation scorer (default: rules)")
-    ground.add_argument("--frame", default="world", choices=("world", "anchor"), help="frame of left/right/front/behind")
+    ground.add_argument(
+        "--frame", default="world", choices=("world", "anchor"), help="frame of left/right/front/behind"
+    )
     ground.add_argument("--top-k", type=int, default=5)
     ground.add_argument("--json", action="store_true", help="print JSON")
 
@@ -45,7 +57,9 @@ def build_parser() -> argparse.ArgumentParser:
     show.add_argument("--json", action="store_true")
 
     bench = sub.add_parser("bench", help="measure graph build and match latency")
-    bench.add_argument("--sizes", type=int, nargs="+", default=[100, 1000, 10000], help="synthetic scene sizes (objects)")
+    bench.add_argument(
+        "--sizes", type=int, nargs="+", default=[100, 1000, 10000], help="synthetic scene sizes (objects)"
+    )
     bench.add_argument("--queries", type=int, default=50, help="queries per scene")
     bench.add_argument("--seed", type=int, default=0)
     bench.add_argument("--data-root", default=None, help="for the ScanNet scene row (skipped when the data is absent)")
@@ -55,7 +69,9 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: Sequence[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
-    logging.basicConfig(level=logging.INFO if args.verbose else logging.WARNING, format="%(levelname)s %(name)s: %(message)s")
+    logging.basicConfig(
+        level=logging.INFO if args.verbose else logging.WARNING, format="%(levelname)s %(name)s: %(message)s"
+    )
     try:
         if args.command == "ground":
             return _ground(args)
@@ -86,11 +102,17 @@ def _ground(args: argparse.Namespace) -> int:
     print("query graph:\n  " + ovsg.format_dsl(query.star()).replace("\n", "\n  "))
     print(f"method: {args.method}   scene: {graph.name}")
     for rank, r in enumerate(results, start=1):
-        print(f"{rank}. {r.node.text} (id {r.node.id})  score {r.score:.4f}  box min {_fmt(r.node.box[:3])} max {_fmt(r.node.box[3:])}")
+        print(
+            f"{rank}. {r.node.text} (id {r.node.id})  score {r.score:.4f}  box min {_fmt(r.node.box[:3])} max {_fmt(r.node.box[3:])}"
+        )
         for e in r.explanation["edges"]:
             m = e["matched"]
-            what = "no match" if m is None else (
-                f"{m['label']} (id {m['id']}) via {e['relation']}: node {e['node_likelihood']:.3f}, edge {e['edge_likelihood']:.3f}"
+            what = (
+                "no match"
+                if m is None
+                else (
+                    f"{m['label']} (id {m['id']}) via {e['relation']}: node {e['node_likelihood']:.3f}, edge {e['edge_likelihood']:.3f}"
+                )
             )
             print(f"     {e['query']}  ->  {what}")
     return 0
@@ -106,7 +128,10 @@ def _show(args: argparse.Namespace) -> int:
     print(f"scene {summary['name']}: {summary['nodes']} nodes")
     by_type: dict[str, dict[str, int]] = summary["by_type"]  # type: ignore[assignment]
     for type_name, labels in by_type.items():
-        print(f"  {type_name} ({sum(labels.values())}): " + ", ".join(f"{k} x{v}" if v > 1 else k for k, v in labels.items()))
+        print(
+            f"  {type_name} ({sum(labels.values())}): "
+            + ", ".join(f"{k} x{v}" if v > 1 else k for k, v in labels.items())
+        )
     relations: list[str] = summary["relations"]  # type: ignore[assignment]
     print(f"  relations ({len(relations)}):")
     for rel in relations:
@@ -117,14 +142,18 @@ def _show(args: argparse.Namespace) -> int:
 def _bench(args: argparse.Namespace) -> int:
     from ovsg.bench import run_benchmark
 
-    report: dict[str, Any] = run_benchmark(sizes=args.sizes, queries=args.queries, seed=args.seed, data_root=args.data_root)
+    report: dict[str, Any] = run_benchmark(
+        sizes=args.sizes, queries=args.queries, seed=args.seed, data_root=args.data_root
+    )
     if args.json:
         print(json.dumps(report, indent=2))
         return 0
     print(f"encoders loaded in {report['encoder_load_s']:.2f} s")
     print(f"{'scene':<28}{'objects':>8}{'build ms':>10}{'match p50 ms':>14}{'match p95 ms':>14}")
     for row in report["rows"]:
-        print(f"{row['scene']:<28}{row['objects']:>8}{row['build_ms']:>10.1f}{row['p50_ms']:>14.2f}{row['p95_ms']:>14.2f}")
+        print(
+            f"{row['scene']:<28}{row['objects']:>8}{row['build_ms']:>10.1f}{row['p50_ms']:>14.2f}{row['p95_ms']:>14.2f}"
+        )
     return 0
 
 

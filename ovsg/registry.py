@@ -45,9 +45,7 @@ class Registry(Generic[T]):
     def get(self, name: str) -> T:
         key = normalise_name(name)
         if key not in self._entries:
-            raise ValueError(
-                f"unknown {self.kind} {name!r}; choose one of: {', '.join(self.names())}"
-            )
+            raise ValueError(f"unknown {self.kind} {name!r}; choose one of: {', '.join(self.names())}")
         return self._entries[key]
 
     def names(self) -> list[str]:

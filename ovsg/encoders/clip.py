@@ -23,9 +23,7 @@ class ClipTextEncoder(TextEncoder):
     file (what works offline) or an open_clip tag (which downloads from a hub).
     """
 
-    def __init__(
-        self, model: str, pretrained: str = "", model_config: str = "", device: str = "cpu"
-    ) -> None:
+    def __init__(self, model: str, pretrained: str = "", model_config: str = "", device: str = "cpu") -> None:
         """Check the weights exist before building, so a missing checkpoint fails clearly.
 
         Args:

@@ -169,7 +169,9 @@ class Grounder:
             return empty, empty, empty, np.zeros(0)
         position = np.full(len(self.graph), -1, dtype=np.int64)
         position[candidates] = np.arange(len(candidates))
-        own_end, other_end = (table.subject, table.object) if neighbour.target_is_subject else (table.object, table.subject)
+        own_end, other_end = (
+            (table.subject, table.object) if neighbour.target_is_subject else (table.object, table.subject)
+        )
         rows = np.flatnonzero(position[own_end] >= 0)
         q = self.graph.encoders.for_relation_type(neighbour.edge.type).encode_one(neighbour.edge.phrase)
         edge_dist = 1.0 - table.features[rows] @ q
@@ -189,7 +191,9 @@ class Grounder:
             "edges": [],
         }
         for edge, best in zip(table.edges, scored.best_pair):
-            entry: dict[str, Any] = {"query": format_dsl(QueryGraph(query.target, (edge.neighbour.edge,))).split("\n")[1]}
+            entry: dict[str, Any] = {
+                "query": format_dsl(QueryGraph(query.target, (edge.neighbour.edge,))).split("\n")[1]
+            }
             p = int(best[i])
             if p < 0:
                 entry["matched"] = None

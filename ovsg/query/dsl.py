@@ -17,8 +17,11 @@ from ovsg.query.graph import QueryEdge, QueryGraph, QueryNode
 _NODE = r"\s*(?P<{0}>[^{{}}\[\]@;#]+?)\s*(?:\{{\s*(?P<{0}_type>[^{{}}]+?)\s*\}})?\s*"
 _TARGET_RE = re.compile(r"^\s*target\s*@" + _NODE.format("node") + "$", re.IGNORECASE)
 _EDGE_RE = re.compile(
-    "^" + _NODE.format("subj") + r"--\s*(?P<phrase>[^\[\]{}]+?)\s*(?:\[\s*(?P<rtype>[^\[\]]+?)\s*\])?\s*--"
-    + _NODE.format("obj") + "$"
+    "^"
+    + _NODE.format("subj")
+    + r"--\s*(?P<phrase>[^\[\]{}]+?)\s*(?:\[\s*(?P<rtype>[^\[\]]+?)\s*\])?\s*--"
+    + _NODE.format("obj")
+    + "$"
 )
 TARGET_FORM = "target @ NAME {TYPE}"
 EDGE_FORM = "NAME {TYPE} -- PHRASE [TYPE] -- NAME {TYPE}"
@@ -62,9 +65,7 @@ def parse_dsl(text: str) -> QueryGraph:
 def format_dsl(graph: QueryGraph) -> str:
     """The DSL text of a graph, one line per element, every type written out."""
     lines = [f"target @ {_fmt_node(graph.target)}"]
-    lines += [
-        f"{_fmt_node(e.subject)} -- {e.phrase} [{e.type}] -- {_fmt_node(e.object)}" for e in graph.edges
-    ]
+    lines += [f"{_fmt_node(e.subject)} -- {e.phrase} [{e.type}] -- {_fmt_node(e.object)}" for e in graph.edges]
     return "\n".join(lines)
 
 

@@ -78,6 +78,9 @@ class QueryGraph:
             if edge not in kept:
                 log.info(
                     "query edge '%s -- %s -- %s' does not touch the target %r; matching uses the star around the target",
-                    edge.subject.name, edge.phrase, edge.object.name, self.target.name,
+                    edge.subject.name,
+                    edge.phrase,
+                    edge.object.name,
+                    self.target.name,
                 )
         return QueryGraph(self.target, kept)

@@ -28,7 +28,7 @@ def load_scene_spec(source: str | Path, data_root: str | Path | None = None) -> 
     """A scene from a file path, ``scannet:<scene_id>``, or ``demo`` (the bundled demo scene)."""
     text = str(source)
     if text.startswith(SCANNET_PREFIX):
-        return ScanNetScenes(data_root).load(text[len(SCANNET_PREFIX):])
+        return ScanNetScenes(data_root).load(text[len(SCANNET_PREFIX) :])
     if text == "demo":
         return load_scene_file(DEMO_SCENE)
     return load_scene_file(source)

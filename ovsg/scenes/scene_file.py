@@ -193,7 +193,9 @@ def _vector(value: Any, length: int | None, what: str, fail: Callable[[str], Non
     return [float(v) for v in value]
 
 
-def _check_fields(entry: dict[str, Any], required: set[str], allowed: set[str], fail: Callable[[str, str], None], where: str) -> None:
+def _check_fields(
+    entry: dict[str, Any], required: set[str], allowed: set[str], fail: Callable[[str, str], None], where: str
+) -> None:
     missing = sorted(required - set(entry))
     if missing:
         fail(where, f"missing field(s) {', '.join(missing)}")

@@ -80,4 +80,6 @@ def simpson(table: MatchTable, cfg: GroundingConfig) -> ScoredCandidates:
 @SCORERS.register("semantic")
 def semantic(table: MatchTable, cfg: GroundingConfig) -> ScoredCandidates:
     """The context-free baseline (the paper's "OVIR-3D" row): the target's name match alone."""
-    return ScoredCandidates(np.exp(-table.target_dist / cfg.sigma_v), [np.full(len(table.candidates), -1) for _ in table.edges])
+    return ScoredCandidates(
+        np.exp(-table.target_dist / cfg.sigma_v), [np.full(len(table.candidates), -1) for _ in table.edges]
+    )

@@ -12,25 +12,102 @@ from functools import lru_cache
 
 #: Words that name a direction, mapped to the base relation.
 DIRECTION_WORDS = {
-    "left": "left", "leftmost": "left",
-    "right": "right", "rightmost": "right",
-    "front": "front", "before": "front",
-    "behind": "behind", "back": "behind", "rear": "behind", "beyond": "behind",
+    "left": "left",
+    "leftmost": "left",
+    "right": "right",
+    "rightmost": "right",
+    "front": "front",
+    "before": "front",
+    "behind": "behind",
+    "back": "behind",
+    "rear": "behind",
+    "beyond": "behind",
 }
 #: Words that name a vertical or containment relation.
 VERTICAL_WORDS = {
-    "above": "above", "over": "above", "higher": "above",
-    "under": "under", "underneath": "under", "beneath": "under", "below": "under", "lower": "under",
-    "on": "on", "onto": "on", "atop": "on", "upon": "on", "top": "on", "supported": "on", "resting": "on",
-    "in": "in", "inside": "in", "within": "in", "into": "in", "contained": "in",
+    "above": "above",
+    "over": "above",
+    "higher": "above",
+    "under": "under",
+    "underneath": "under",
+    "beneath": "under",
+    "below": "under",
+    "lower": "under",
+    "on": "on",
+    "onto": "on",
+    "atop": "on",
+    "upon": "on",
+    "top": "on",
+    "supported": "on",
+    "resting": "on",
+    "in": "in",
+    "inside": "in",
+    "within": "in",
+    "into": "in",
+    "contained": "in",
 }
-NEAR_WORDS = {"near", "next", "beside", "besides", "close", "closer", "by", "around", "nearby", "adjacent", "alongside", "neighbouring", "neighboring"}
+NEAR_WORDS = {
+    "near",
+    "next",
+    "beside",
+    "besides",
+    "close",
+    "closer",
+    "by",
+    "around",
+    "nearby",
+    "adjacent",
+    "alongside",
+    "neighbouring",
+    "neighboring",
+}
 #: Words that carry no relation of their own.
 FILLER = {
-    "of", "the", "a", "an", "to", "at", "is", "are", "it", "its", "side", "corner", "part", "hand",
-    "located", "placed", "situated", "sitting", "standing", "lying", "positioned", "just", "directly",
-    "and", "slightly", "somewhere", "area", "end", "edge", "region", "from", "with", "that", "which",
-    "sits", "stands", "lies", "found", "kept", "put", "set", "far", "most", "very", "also",
+    "of",
+    "the",
+    "a",
+    "an",
+    "to",
+    "at",
+    "is",
+    "are",
+    "it",
+    "its",
+    "side",
+    "corner",
+    "part",
+    "hand",
+    "located",
+    "placed",
+    "situated",
+    "sitting",
+    "standing",
+    "lying",
+    "positioned",
+    "just",
+    "directly",
+    "and",
+    "slightly",
+    "somewhere",
+    "area",
+    "end",
+    "edge",
+    "region",
+    "from",
+    "with",
+    "that",
+    "which",
+    "sits",
+    "stands",
+    "lies",
+    "found",
+    "kept",
+    "put",
+    "set",
+    "far",
+    "most",
+    "very",
+    "also",
 }
 _WORD = re.compile(r"[a-z]+")
 
@@ -53,7 +130,11 @@ def base_relations_of(phrase: str) -> tuple[str, ...]:
         vertical -= {"on", "in"}
     near = {"near"} if any(w in NEAR_WORDS for w in words) and not (direction or vertical) else set()
     found = direction | vertical | near
-    unknown = [w for w in words if w not in DIRECTION_WORDS and w not in VERTICAL_WORDS and w not in NEAR_WORDS and w not in FILLER]
+    unknown = [
+        w
+        for w in words
+        if w not in DIRECTION_WORDS and w not in VERTICAL_WORDS and w not in NEAR_WORDS and w not in FILLER
+    ]
     if not found or unknown:
         what = f"the word(s) {', '.join(repr(w) for w in unknown)}" if unknown else "no relation word"
         raise UnknownPhraseError(
