@@ -52,6 +52,9 @@ def build_parser() -> argparse.ArgumentParser:
     ground.add_argument("--top-k", type=int, default=5)
     ground.add_argument("--json", action="store_true", help="print JSON")
 
+    demo = sub.add_parser("demo", help="ground the example queries on the bundled demo scene, baseline vs OVSG-L")
+    demo.add_argument("--method", default="likelihood", choices=METHODS, help="method compared with the baseline")
+
     show = sub.add_parser("show", help="summarise a scene")
     _add_scene_args(show)
     show.add_argument("--json", action="store_true")
@@ -72,15 +75,21 @@ def main(argv: Sequence[str] | None = None) -> int:
     logging.basicConfig(
         level=logging.INFO if args.verbose else logging.WARNING, format="%(levelname)s %(name)s: %(message)s"
     )
+    _quiet_model_loading()
     try:
         if args.command == "ground":
             return _ground(args)
+        if args.command == "demo":
+            return _demo(args)
         if args.command == "show":
             return _show(args)
         return _bench(args)
     except (ValueError, FileNotFoundError) as err:
         print(f"ovsg: error: {err}", file=sys.stderr)
         return 2
+    except BrokenPipeError:  # output piped into `head` and the like
+        sys.stderr.close()
+        return 0
 
 
 def _ground(args: argparse.Namespace) -> int:
@@ -115,6 +124,28 @@ def _ground(args: argparse.Namespace) -> int:
                 )
             )
             print(f"     {e['query']}  ->  {what}")
+    return 0
+
+
+def _demo(args: argparse.Namespace) -> int:
+    import ovsg
+    from ovsg.scenes import DEMO_QUERIES
+
+    graph = ovsg.load_scene("demo")
+    baseline = ovsg.Grounder(graph, GroundingConfig(method="semantic"))
+    method = ovsg.Grounder(graph, GroundingConfig(method=args.method))
+    print(f"scene: {graph.name} ({len(graph)} nodes); `ovsg show demo` lists them")
+    for line in DEMO_QUERIES.read_text().splitlines():
+        if not line.strip() or line.startswith("#"):
+            continue
+        ranked, best = baseline.ground(line, top_k=len(graph)), method.ground(line, top_k=1)[0]
+        tied = sum(1 for r in ranked if abs(r.score - ranked[0].score) < 1e-9)
+        print(f"\n{line}")
+        print(f"  semantic baseline: {tied} objects tie at score {ranked[0].score:.3f} (no context used)")
+        print(f"  {args.method:<17}: {best.node.text} (id {best.node.id}), score {best.score:.3f}")
+        for e in best.explanation["edges"]:
+            m = e["matched"]
+            print(f"     {e['query']}  ->  " + ("no match" if m is None else f"{m['label']} (id {m['id']}) via {e['relation']}"))
     return 0
 
 
@@ -155,6 +186,15 @@ def _bench(args: argparse.Namespace) -> int:
             f"{row['scene']:<28}{row['objects']:>8}{row['build_ms']:>10.1f}{row['p50_ms']:>14.2f}{row['p95_ms']:>14.2f}"
         )
     return 0
+
+
+def _quiet_model_loading() -> None:
+    """The CLI's output is its results: hide transformers' weight-loading progress bar."""
+    try:
+        from transformers.utils import logging as hf_logging
+    except ImportError:
+        return
+    hf_logging.disable_progress_bar()
 
 
 def _fmt(v: Any) -> str:

@@ -9,9 +9,11 @@ from ovsg.scenes.scene_file import SceneFileError, load_scene_file, parse_scene,
 from ovsg.scenes.spec import SceneSpec
 
 DEMO_SCENE = Path(__file__).resolve().parent.parent / "data" / "demo_scene.json"
+DEMO_QUERIES = DEMO_SCENE.with_name("demo_queries.txt")
 SCANNET_PREFIX = "scannet:"
 
 __all__ = [
+    "DEMO_QUERIES",
     "DEMO_SCENE",
     "ScanNetScenes",
     "SceneFileError",

@@ -63,6 +63,9 @@ class ScanNetScenes:
         path = self.data_root / "scannet" / f"scannetv2_{name}.txt"
         return [s for s in path.read_text().split() if s in self._scans]
 
+    def num_objects(self, scene_id: str) -> int:
+        return len(self._raw(scene_id)["objects"])
+
     def scene_type(self, scene_id: str) -> str:
         return str(self._raw(scene_id)["scene_type"])
 

@@ -1,0 +1,93 @@
+"""End to end on the bundled demo scene: four identical cups that only context tells apart."""
+
+from __future__ import annotations
+
+import pytest
+
+from ovsg.grounding.config import GroundingConfig
+from ovsg.grounding.engine import Grounder, GroundingError
+
+# (query, id of the cup it names)
+CONTEXT_QUERIES = [
+    ("target @ cup; zoro {agent} -- likes [abstract] -- cup", 3),
+    ("target @ cup; zoro {agent} -- dislikes [abstract] -- cup", 4),
+    ("target @ cup; nami {agent} -- likes [abstract] -- cup", 8),
+    ("target @ mug; luffy {user} -- owns [abstract] -- mug", 6),
+    ("target @ cup; cup -- in -- living room {region}", 8),
+    ("target @ cup; cup -- on -- shelf", 6),
+    ("target @ cup; cup -- on top of -- coffee table", 8),
+    ("target @ cup; cup -- right of -- espresso machine", 3),
+    ("target @ cup; cup -- to the left of -- espresso machine", 4),
+    ("target @ cup; coffee kettle -- behind -- cup", 3),
+    ("target @ cup; cup -- in -- kitchen {region}; zoro {agent} -- hates [abstract] -- cup", 4),
+]
+
+
+@pytest.mark.parametrize("query,expected", CONTEXT_QUERIES)
+def test_likelihood_picks_the_cup_the_context_names(demo_graph, query, expected):
+    results = Grounder(demo_graph, GroundingConfig(method="likelihood")).ground(query)
+    assert results[0].node.id == expected
+    assert results[0].score > results[1].score
+
+
+def test_semantic_baseline_cannot_tell_the_cups_apart(demo_graph):
+    results = Grounder(demo_graph, GroundingConfig(method="semantic", top_k=10)).ground(CONTEXT_QUERIES[0][0])
+    cups = [r for r in results if r.node.text == "cup"]
+    assert len(cups) == 4
+    assert max(r.score for r in cups) - min(r.score for r in cups) < 1e-6
+
+
+def test_direction_of_a_relation_matters(demo_graph):
+    """'cup behind kettle' is not 'kettle behind cup': the cup in front of the kettle must not win."""
+    grounder = Grounder(demo_graph)
+    forward = grounder.ground("target @ cup; coffee kettle -- behind -- cup")[0]
+    reverse = grounder.ground("target @ cup; cup -- behind -- coffee kettle")[0]
+    assert forward.node.id == 3
+    assert reverse.node.id != 3
+
+
+@pytest.mark.parametrize("method", ["jaccard", "simpson"])
+def test_set_similarities_use_context(demo_graph, method):
+    results = Grounder(demo_graph, GroundingConfig(method=method)).ground("target @ cup; cup -- in -- living room {region}")
+    assert results[0].node.id == 8
+
+
+def test_results_carry_box_and_explanation(demo_graph):
+    result = Grounder(demo_graph).ground("target @ cup; zoro {agent} -- likes [abstract] -- cup")[0]
+    doc = result.to_dict()
+    assert doc["box"] == {"min": [2.3, 2.05, 0.75], "max": [2.4, 2.15, 0.86]}
+    edge = doc["explanation"]["edges"][0]
+    assert edge["matched"]["id"] == "zoro"
+    assert edge["relation"] == "likes"
+    assert doc["score"] == pytest.approx(
+        doc["explanation"]["target"]["node_likelihood"] * edge["node_likelihood"] * edge["edge_likelihood"], rel=1e-3
+    )
+
+
+def test_query_without_context_ties_identical_objects(demo_graph):
+    results = Grounder(demo_graph, GroundingConfig(top_k=4)).ground("target @ cup")
+    assert {r.node.id for r in results} == {3, 4, 6, 8}
+
+
+def test_missing_target_type_is_a_clear_error(demo_graph):
+    with pytest.raises(GroundingError, match="no region nodes.*'garage'"):
+        Grounder(_without_regions(demo_graph)).ground("target @ garage {region}")
+
+
+def test_unknown_spatial_phrase_names_the_word(demo_graph):
+    with pytest.raises(ValueError, match="facing"):
+        Grounder(demo_graph).ground("target @ cup; cup -- facing -- sofa")
+
+
+def test_context_the_scene_lacks_gives_zero_scores(demo_graph):
+    """No region in the scene can play 'kitchen': every candidate scores 0 rather than a made-up winner."""
+    results = Grounder(_without_regions(demo_graph)).ground("target @ cup; cup -- in -- kitchen {region}")
+    assert all(r.score == 0 for r in results)
+    assert all(r.explanation["edges"][0]["matched"] is None for r in results)
+
+
+def _without_regions(graph):
+    from ovsg.graph.scene_graph import SceneGraph
+
+    nodes = [n for n in graph.nodes if n.type != "region"]
+    return SceneGraph(nodes, [], graph.encoders, name="no regions")

@@ -1,0 +1,119 @@
+"""Registries: normalised lookups, errors that list the choices, one object per name."""
+
+from __future__ import annotations
+
+import pytest
+
+from ovsg.graph.types import NODE_TYPES, RELATION_TYPES
+from ovsg.registry import Registry, normalise_name
+
+
+class Likelihood:
+    pass
+
+
+class Jaccard:
+    pass
+
+
+@pytest.fixture
+def scorers() -> Registry[type]:
+    registry: Registry[type] = Registry("graph scorer")
+    registry.add("likelihood", Likelihood)
+    registry.register("ovsg_jaccard")(Jaccard)
+    return registry
+
+
+@pytest.mark.parametrize(
+    "name, key",
+    [
+        ("Likelihood", "likelihood"),
+        ("  LIKELIHOOD ", "likelihood"),
+        ("ovsg_l", "ovsg-l"),
+        ("OVSG-L", "ovsg-l"),
+        ("ovsg l", "ovsg-l"),
+        ("ovsg __  l", "ovsg-l"),
+        ("geometric rule_scorer", "geometric-rule-scorer"),
+        ("-rules-", "rules"),
+    ],
+)
+def test_normalise_name(name: str, key: str) -> None:
+    assert normalise_name(name) == key
+
+
+def test_normalise_name_keeps_words_apart() -> None:
+    # separators are folded to '-', not removed: "like-lihood" is not "likelihood"
+    assert normalise_name("like-lihood") == "like-lihood" != normalise_name("likelihood")
+    assert normalise_name("OVSG.L") == "ovsg.l"
+
+
+@pytest.mark.parametrize("name", ["likelihood", "Likelihood", "LIKELIHOOD", " likelihood "])
+def test_lookup_ignores_case_and_padding(scorers: Registry[type], name: str) -> None:
+    assert scorers.get(name) is Likelihood
+    assert name in scorers
+
+
+@pytest.mark.parametrize("name", ["ovsg_jaccard", "ovsg-jaccard", "OVSG Jaccard", "ovsg - jaccard"])
+def test_lookup_folds_separators(scorers: Registry[type], name: str) -> None:
+    assert scorers.get(name) is Jaccard
+    assert name in scorers
+
+
+def test_register_decorator_returns_the_object(scorers: Registry[type]) -> None:
+    @scorers.register("Szymkiewicz_Simpson")
+    class Overlap:
+        pass
+
+    assert Overlap.__name__ == "Overlap"
+    assert scorers.get("szymkiewicz-simpson") is Overlap
+
+
+def test_unknown_name_lists_the_choices(scorers: Registry[type]) -> None:
+    with pytest.raises(ValueError, match=r"unknown graph scorer 'likelyhood'; choose one of: likelihood, ovsg-jaccard$"):
+        scorers.get("likelyhood")
+    with pytest.raises(ValueError, match="choose one of"):
+        scorers.get("like-lihood")
+
+
+def test_names_are_sorted_normalised_keys(scorers: Registry[type]) -> None:
+    assert scorers.names() == ["likelihood", "ovsg-jaccard"]
+    assert list(scorers) == scorers.names()
+
+
+def test_contains_is_false_for_unknown_and_non_strings(scorers: Registry[type]) -> None:
+    assert "jaccard" not in scorers
+    assert 3 not in scorers
+    assert None not in scorers
+
+
+def test_duplicate_registration_is_an_error(scorers: Registry[type]) -> None:
+    class Other:
+        pass
+
+    with pytest.raises(ValueError, match="graph scorer named 'likelihood' is already registered"):
+        scorers.add("Likelihood", Other)
+    with pytest.raises(ValueError, match="'ovsg-jaccard' is already registered"):
+        scorers.register("OVSG Jaccard")(Other)
+    assert scorers.get("likelihood") is Likelihood  # the first one stays
+    assert scorers.get("ovsg-jaccard") is Jaccard
+
+
+def test_registering_the_same_object_again_is_harmless(scorers: Registry[type]) -> None:
+    scorers.add("LIKELIHOOD", Likelihood)  # e.g. a module imported twice
+    assert scorers.names() == ["likelihood", "ovsg-jaccard"]
+
+
+@pytest.mark.parametrize("name", ["", "   ", "_", "-_ -"])
+def test_empty_name_cannot_be_registered(scorers: Registry[type], name: str) -> None:
+    with pytest.raises(ValueError, match="empty name"):
+        scorers.add(name, Likelihood)
+
+
+def test_built_in_type_registries() -> None:
+    assert NODE_TYPES.names()[:3] == ["agent", "object", "region"] or {"agent", "object", "region"} <= set(
+        NODE_TYPES.names()
+    )
+    assert RELATION_TYPES.get("Spatial").encoder == "pose"
+    assert RELATION_TYPES.get("ABSTRACT").encoder == "words"
+    with pytest.raises(ValueError, match="unknown relation type 'magic'; choose one of: .*abstract"):
+        RELATION_TYPES.get("magic")
