@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from ovsg.encoders.encoder_set import EncoderSet
-from ovsg.graph.box import box_from_center_size, box_gap, box_from_position
+from ovsg.graph.box import box_from_center_size, box_from_position, box_gap
 from ovsg.graph.scene_graph import Node, Relation
 from ovsg.grounding.config import GroundingConfig
 from ovsg.grounding.engine import Grounder
@@ -28,7 +28,12 @@ log = logging.getLogger(__name__)
 
 ROOM_TYPES = ("kitchen", "bedroom", "office", "living room", "bathroom")
 FURNITURE = {"table": (1.2, 0.8, 0.75), "desk": (1.4, 0.7, 0.75), "shelf": (1.0, 0.35, 1.8), "cabinet": (0.8, 0.5, 0.9)}
-FLOOR_OBJECTS = {"chair": (0.5, 0.5, 0.9), "trash can": (0.35, 0.35, 0.5), "floor lamp": (0.4, 0.4, 1.6), "box": (0.4, 0.4, 0.4)}
+FLOOR_OBJECTS = {
+    "chair": (0.5, 0.5, 0.9),
+    "trash can": (0.35, 0.35, 0.5),
+    "floor lamp": (0.4, 0.4, 1.6),
+    "box": (0.4, 0.4, 0.4),
+}
 SMALL_OBJECTS = {
     "cup": (0.09, 0.09, 0.11),
     "book": (0.2, 0.15, 0.04),
@@ -42,7 +47,15 @@ ROOM_SIZE = 6.0
 OBJECTS_PER_ROOM = 25
 #: Relations tried, in order, when turning a (target, anchor) pair into a query edge.
 QUERY_RELATIONS = (("on",), ("under",), ("left",), ("right",), ("front",), ("behind",), ("near",))
-RELATION_PHRASES = {"on": "on", "under": "under", "left": "left of", "right": "right of", "front": "in front of", "behind": "behind", "near": "near"}
+RELATION_PHRASES = {
+    "on": "on",
+    "under": "under",
+    "left": "left of",
+    "right": "right of",
+    "front": "in front of",
+    "behind": "behind",
+    "near": "near",
+}
 
 
 def synthetic_scene(n_objects: int, rng: np.random.Generator) -> SceneSpec:
@@ -55,7 +68,14 @@ def synthetic_scene(n_objects: int, rng: np.random.Generator) -> SceneSpec:
     for r in range(rooms):
         ox, oy = (r % side) * ROOM_SIZE, (r // side) * ROOM_SIZE
         room_type = ROOM_TYPES[int(rng.integers(len(ROOM_TYPES)))]
-        nodes.append(Node(id=f"room{r}", type="region", text=room_type, box=np.array([ox, oy, 0, ox + ROOM_SIZE, oy + ROOM_SIZE, 3.0])))
+        nodes.append(
+            Node(
+                id=f"room{r}",
+                type="region",
+                text=room_type,
+                box=np.array([ox, oy, 0, ox + ROOM_SIZE, oy + ROOM_SIZE, 3.0]),
+            )
+        )
         budget = min(OBJECTS_PER_ROOM, n_objects - r * OBJECTS_PER_ROOM)
         tops = []
         for slot in range(budget):
@@ -68,19 +88,34 @@ def synthetic_scene(n_objects: int, rng: np.random.Generator) -> SceneSpec:
             elif slot < 10 or not tops:
                 label = list(FLOOR_OBJECTS)[int(rng.integers(len(FLOOR_OBJECTS)))]
                 size = np.asarray(FLOOR_OBJECTS[label])
-                center = (ox + rng.uniform(0.5, 5.5), oy + rng.uniform(0.3, 0.9) if slot % 2 else oy + rng.uniform(5.1, 5.7), size[2] / 2)
+                center = (
+                    ox + rng.uniform(0.5, 5.5),
+                    oy + rng.uniform(0.3, 0.9) if slot % 2 else oy + rng.uniform(5.1, 5.7),
+                    size[2] / 2,
+                )
             else:
                 label = list(SMALL_OBJECTS)[int(rng.integers(len(SMALL_OBJECTS)))]
                 size = np.asarray(SMALL_OBJECTS[label])
                 top = tops[int(rng.integers(len(tops)))]
-                center = (rng.uniform(top[0] + 0.1, top[3] - 0.1), rng.uniform(top[1] + 0.05, top[4] - 0.05), top[5] + size[2] / 2)
+                center = (
+                    rng.uniform(top[0] + 0.1, top[3] - 0.1),
+                    rng.uniform(top[1] + 0.05, top[4] - 0.05),
+                    top[5] + size[2] / 2,
+                )
                 small_ids.append(len(nodes))
             box = tops[-1] if slot < 4 else box_from_center_size(center, size)
             nodes.append(Node(id=len(nodes), type="object", text=label, box=box))
     for a in range(max(1, rooms // 2)):
         name = f"agent {a}"
         r = int(rng.integers(rooms))
-        nodes.append(Node(id=name, type="agent", text=name, box=box_from_position(((r % side) * ROOM_SIZE + 3, (r // side) * ROOM_SIZE + 3, 0))))
+        nodes.append(
+            Node(
+                id=name,
+                type="agent",
+                text=name,
+                box=box_from_position(((r % side) * ROOM_SIZE + 3, (r // side) * ROOM_SIZE + 3, 0)),
+            )
+        )
         for predicate in ("likes", "dislikes", "owns"):
             if small_ids:
                 target = small_ids[int(rng.integers(len(small_ids)))]
@@ -122,7 +157,9 @@ def sample_queries(spec: SceneSpec, n: int, rng: np.random.Generator) -> list[Qu
     return queries
 
 
-def time_scene(spec: SceneSpec, encoders: EncoderSet, queries: list[QueryGraph], config: GroundingConfig) -> dict[str, float | int | str]:
+def time_scene(
+    spec: SceneSpec, encoders: EncoderSet, queries: list[QueryGraph], config: GroundingConfig
+) -> dict[str, float | int | str]:
     start = time.perf_counter()
     graph = spec.build(encoders)
     build_ms = (time.perf_counter() - start) * 1e3

@@ -112,7 +112,8 @@ def _ground(args: argparse.Namespace) -> int:
     print(f"method: {args.method}   scene: {graph.name}")
     for rank, r in enumerate(results, start=1):
         print(
-            f"{rank}. {r.node.text} (id {r.node.id})  score {r.score:.4f}  box min {_fmt(r.node.box[:3])} max {_fmt(r.node.box[3:])}"
+            f"{rank}. {r.node.text} (id {r.node.id})  score {r.score:.4f}  "
+            f"box min {_fmt(r.node.box[:3])} max {_fmt(r.node.box[3:])}"
         )
         for e in r.explanation["edges"]:
             m = e["matched"]
@@ -120,7 +121,8 @@ def _ground(args: argparse.Namespace) -> int:
                 "no match"
                 if m is None
                 else (
-                    f"{m['label']} (id {m['id']}) via {e['relation']}: node {e['node_likelihood']:.3f}, edge {e['edge_likelihood']:.3f}"
+                    f"{m['label']} (id {m['id']}) via {e['relation']}: "
+                    f"node {e['node_likelihood']:.3f}, edge {e['edge_likelihood']:.3f}"
                 )
             )
             print(f"     {e['query']}  ->  {what}")
@@ -145,7 +147,10 @@ def _demo(args: argparse.Namespace) -> int:
         print(f"  {args.method:<17}: {best.node.text} (id {best.node.id}), score {best.score:.3f}")
         for e in best.explanation["edges"]:
             m = e["matched"]
-            print(f"     {e['query']}  ->  " + ("no match" if m is None else f"{m['label']} (id {m['id']}) via {e['relation']}"))
+            print(
+                f"     {e['query']}  ->  "
+                + ("no match" if m is None else f"{m['label']} (id {m['id']}) via {e['relation']}")
+            )
     return 0
 
 

@@ -35,9 +35,9 @@ def parse_dsl(text: str) -> QueryGraph:
     """Parse DSL text into a ``QueryGraph`` (not yet reduced to a star)."""
     target: QueryNode | None = None
     edges: list[QueryEdge] = []
-    lines = [part for raw in text.splitlines() for part in raw.split(";")]
+    lines = [part for raw in text.splitlines() for part in raw.split("#", 1)[0].split(";")]
     for number, raw in enumerate(lines, start=1):
-        line = raw.split("#", 1)[0].strip()
+        line = raw.strip()
         if not line:
             continue
         try:

@@ -77,7 +77,7 @@ class QueryGraph:
         for edge in self.edges:
             if edge not in kept:
                 log.info(
-                    "query edge '%s -- %s -- %s' does not touch the target %r; matching uses the star around the target",
+                    "query edge '%s -- %s -- %s' does not touch the target %r; matching uses the target's star",
                     edge.subject.name,
                     edge.phrase,
                     edge.object.name,

@@ -43,11 +43,9 @@ def load_scene_file(path: str | Path) -> SceneSpec:
     if not path.is_file():
         raise FileNotFoundError(f"scene file {str(path)!r} does not exist")
     try:
-        data = json.loads(path.read_text(encoding="utf-8"), parse_constant=_reject_constant)
+        data = json.loads(path.read_text(encoding="utf-8"))
     except (json.JSONDecodeError, UnicodeDecodeError) as err:
         raise SceneFileError(f"{path}: not valid JSON ({err})") from None
-    except ValueError as err:
-        raise SceneFileError(f"{path}: {err}") from None
     return parse_scene(data, source=str(path))
 
 
@@ -59,7 +57,8 @@ def parse_scene(data: Any, source: str = "<scene>") -> SceneSpec:
     _check_fields(data, set(), _TOP_FIELDS, fail, "top level")
     if data.get("format", FORMAT) != FORMAT:
         fail("top level", f"'format' is {data['format']!r}, expected {FORMAT!r}")
-    if data.get("version", VERSION) != VERSION:
+    version = data.get("version", VERSION)
+    if type(version) is not int or version != VERSION:
         fail("top level", f"'version' is {data['version']!r}; this ovsg reads version {VERSION}")
 
     nodes: list[Node] = []
@@ -178,6 +177,8 @@ def _parse_relation(entry: dict[str, Any], ids: dict[str, str], fail: Callable[[
         if str(ref) not in ids:
             fail(f"'{end}' is {ref!r}, which is not the id of any node in this file")
         ends.append(str(ref))
+    if ends[0] == ends[1]:
+        fail(f"relates node {entry['subject']!r} to itself")
     return Relation(subject=ends[0], predicate=predicate.strip(), object=ends[1], type=rtype.name)
 
 
@@ -211,16 +212,12 @@ def _failer(source: str) -> Callable[[str, str], None]:
     return fail
 
 
-def _reject_constant(name: str) -> None:
-    raise ValueError(f"{name} is not allowed in a scene file")
-
-
 def scene_to_dict(spec: SceneSpec) -> dict[str, Any]:
     """The version-1 document for a spec (used to write generated scenes)."""
     sections: dict[str, list[dict[str, Any]]] = {"objects": [], "agents": [], "regions": [], "nodes": []}
     for n in spec.nodes:
         entry: dict[str, Any] = {"id": n.id}
-        box = {"min": [round(float(v), 4) for v in n.box[:3]], "max": [round(float(v), 4) for v in n.box[3:]]}
+        box = {"min": [round(float(v), 6) for v in n.box[:3]], "max": [round(float(v), 6) for v in n.box[3:]]}
         if n.type == "object":
             entry.update(label=n.text, box=box)
             if n.points is not None:

@@ -69,7 +69,9 @@ def test_register_decorator_returns_the_object(scorers: Registry[type]) -> None:
 
 
 def test_unknown_name_lists_the_choices(scorers: Registry[type]) -> None:
-    with pytest.raises(ValueError, match=r"unknown graph scorer 'likelyhood'; choose one of: likelihood, ovsg-jaccard$"):
+    with pytest.raises(
+        ValueError, match=r"unknown graph scorer 'likelyhood'; choose one of: likelihood, ovsg-jaccard$"
+    ):
         scorers.get("likelyhood")
     with pytest.raises(ValueError, match="choose one of"):
         scorers.get("like-lihood")
@@ -110,9 +112,8 @@ def test_empty_name_cannot_be_registered(scorers: Registry[type], name: str) -> 
 
 
 def test_built_in_type_registries() -> None:
-    assert NODE_TYPES.names()[:3] == ["agent", "object", "region"] or {"agent", "object", "region"} <= set(
-        NODE_TYPES.names()
-    )
+    assert {"agent", "object", "region"} <= set(NODE_TYPES.names())
+    assert NODE_TYPES.get("Region").encoder == "name"
     assert RELATION_TYPES.get("Spatial").encoder == "pose"
     assert RELATION_TYPES.get("ABSTRACT").encoder == "words"
     with pytest.raises(ValueError, match="unknown relation type 'magic'; choose one of: .*abstract"):

@@ -50,9 +50,7 @@ def test_tokens_split_clitics_only_for_unknown_words(glove: GloveEncoder) -> Non
     assert glove.tokens("o'clock e-mail") == ["o'clock", "e-mail"]
 
 
-def test_unknown_words_are_reported_and_skipped(
-    glove: GloveEncoder, caplog: pytest.LogCaptureFixture
-) -> None:
+def test_unknown_words_are_reported_and_skipped(glove: GloveEncoder, caplog: pytest.LogCaptureFixture) -> None:
     assert glove.unknown_words("the zxqvw mug") == ["zxqvw"]
     with caplog.at_level(logging.WARNING, logger="ovsg.encoders.glove"):
         vector = glove.encode_one("the zxqvw mug")
@@ -60,9 +58,7 @@ def test_unknown_words_are_reported_and_skipped(
     np.testing.assert_array_equal(vector, glove.encode_one("the mug"))
 
 
-def test_all_unknown_gives_zero_vector(
-    glove: GloveEncoder, caplog: pytest.LogCaptureFixture
-) -> None:
+def test_all_unknown_gives_zero_vector(glove: GloveEncoder, caplog: pytest.LogCaptureFixture) -> None:
     with caplog.at_level(logging.WARNING, logger="ovsg.encoders.glove"):
         vector = glove.encode_one("zxqvw blorfq")
     np.testing.assert_array_equal(vector, np.zeros(50, dtype=np.float32))

@@ -25,9 +25,7 @@ def test_packaged_model(minilm: SentenceEncoder) -> None:
     assert x[0] @ x[1] > x[0] @ x[2]
 
 
-def test_cache_encodes_each_string_once(
-    minilm: SentenceEncoder, monkeypatch: pytest.MonkeyPatch
-) -> None:
+def test_cache_encodes_each_string_once(minilm: SentenceEncoder, monkeypatch: pytest.MonkeyPatch) -> None:
     seen: list[str] = []
     encode_batch = minilm._encode_batch
 

@@ -48,7 +48,9 @@ def test_direction_of_a_relation_matters(demo_graph):
 
 @pytest.mark.parametrize("method", ["jaccard", "simpson"])
 def test_set_similarities_use_context(demo_graph, method):
-    results = Grounder(demo_graph, GroundingConfig(method=method)).ground("target @ cup; cup -- in -- living room {region}")
+    results = Grounder(demo_graph, GroundingConfig(method=method)).ground(
+        "target @ cup; cup -- in -- living room {region}"
+    )
     assert results[0].node.id == 8
 
 

@@ -39,9 +39,7 @@ def test_method_example() -> None:
 
 
 def test_method_cracker_box_example_with_defaults() -> None:
-    g = parse_dsl(
-        "target @ cracker box\ncracker box -- near -- table\ntable -- in [spatial] -- kitchen {region}"
-    )
+    g = parse_dsl("target @ cracker box\ncracker box -- near -- table\ntable -- in [spatial] -- kitchen {region}")
     assert g.target == QueryNode("cracker box", "object")
     assert edge_tuples(g) == [
         ("cracker box", "object", "near", "spatial", "table", "object"),
@@ -96,10 +94,6 @@ def test_comments_and_blank_lines_are_ignored() -> None:
     assert edge_tuples(g) == [("zoro", "agent", "like", "abstract", "cup", "object")]
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="bug: dsl.py splits on ';' before stripping '#' comments, so a ';' inside a comment starts a new line",
-)
 def test_semicolon_inside_comment_is_part_of_the_comment() -> None:
     assert parse_dsl("target @ cup  # the cup; not the mug") == QueryGraph(CUP)
 

@@ -204,15 +204,10 @@ def test_nan_literal_in_file(tmp_path: Path, literal: str) -> None:
     text = json.dumps(valid_doc()).replace('"max": [2.0, 1.0, 0.75]', f'"max": [2.0, {literal}, 0.75]')
     assert literal in text
     path.write_text(text, encoding="utf-8")
-    with pytest.raises(SceneFileError, match=rf"^{re.escape(str(path))}: .*{literal}.*not allowed"):
+    with pytest.raises(SceneFileError, match=rf"^{re.escape(str(path))}: .*(NaN|Infinity|infinite)"):
         load_scene_file(path)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="bug: a NaN/Infinity literal is rejected while decoding, before the entry is known, so the "
-    "message does not name the entry (scene_file.py load_scene_file, parse_constant=_reject_constant)",
-)
 def test_nan_literal_in_file_names_the_entry(tmp_path: Path) -> None:
     path = tmp_path / "nan.json"
     path.write_text(json.dumps(valid_doc()).replace("[2.0, 1.0, 0.75]", "[2.0, NaN, 0.75]"), encoding="utf-8")
@@ -283,7 +278,11 @@ ERRORS = {
     "NaN in box": (_set("objects", 1, box=_box([0, NAN, 0], [1, 1, 1])), "objects[1]", "box min has a NaN"),
     "NaN in position": (_set("agents", 0, position=[1.0, NAN, 0.0]), "agents[0]", "position has a NaN"),
     "NaN in feature": (_set("objects", 1, feature=[1.0, NAN]), "objects[1]", "feature has a NaN"),
-    "infinite box": (_set("objects", 0, box=_box([0, 0, 0], [1, INF, 1])), "objects[0]", "box max has a NaN or infinite"),
+    "infinite box": (
+        _set("objects", 0, box=_box([0, 0, 0], [1, INF, 1])),
+        "objects[0]",
+        "box max has a NaN or infinite",
+    ),
     "infinite size": (
         _set("objects", 0, box={"center": [0, 0, 0], "size": [1, 1, -INF]}),
         "objects[0]",
@@ -312,7 +311,11 @@ ERRORS = {
         "exactly min\\+max or center\\+size",
     ),
     "box as a list": (_set("objects", 0, box=[0, 0, 0, 1, 1, 1]), "objects[0]", "'box' must be an object"),
-    "box with two coordinates": (_set("objects", 0, box=_box([0, 0], [1, 1])), "objects[0]", "box min must be 3 numbers"),
+    "box with two coordinates": (
+        _set("objects", 0, box=_box([0, 0], [1, 1])),
+        "objects[0]",
+        "box min must be 3 numbers",
+    ),
     "box with a string": (_set("objects", 0, box=_box([0, "0", 0], [1, 1, 1])), "objects[0]", "only numbers"),
     "box with a bool": (_set("objects", 0, box=_box([0, True, 0], [1, 2, 1])), "objects[0]", "only numbers"),
     "duplicate id": (_set("objects", 1, id=1), "objects[1]", "duplicate id 1 .*objects\\[0\\]"),
@@ -343,7 +346,11 @@ ERRORS = {
         "unknown relation type 'magic'.*abstract",
     ),
     "empty predicate": (lambda d: d["relations"][0].update(predicate="  "), "relations[0]", "'predicate' must be"),
-    "bool relation end": (lambda d: d["relations"][0].update(subject=True), "relations[0]", "'subject' must be a node id"),
+    "bool relation end": (
+        lambda d: d["relations"][0].update(subject=True),
+        "relations[0]",
+        "'subject' must be a node id",
+    ),
     "unknown node type": (
         lambda d: d.update(nodes=[{"id": "r", "type": "spaceship", "name": "R", "box": UNIT}]),
         "nodes[0]",
