@@ -7,6 +7,7 @@ on stderr and exit code 2; tracebacks are for bugs only.
 from __future__ import annotations
 
 import argparse
+import importlib
 import json
 import logging
 import sys
@@ -18,6 +19,8 @@ from ovsg.grounding.config import GroundingConfig
 log = logging.getLogger("ovsg")
 
 METHODS = ("likelihood", "jaccard", "simpson", "semantic")
+#: ``ovsg eval NAME``: each module has ``add_arguments(parser)`` and ``run(args) -> int`` and imports lazily.
+EVAL_COMMANDS: dict[str, str] = {}
 
 
 def _add_scene_args(p: argparse.ArgumentParser) -> None:
@@ -67,6 +70,12 @@ def build_parser() -> argparse.ArgumentParser:
     bench.add_argument("--seed", type=int, default=0)
     bench.add_argument("--data-root", default=None, help="for the ScanNet scene row (skipped when the data is absent)")
     bench.add_argument("--json", action="store_true")
+
+    evaluate = sub.add_parser("eval", help="evaluate on a benchmark")
+    eval_sub = evaluate.add_subparsers(dest="benchmark", required=True)
+    for name, module_name in EVAL_COMMANDS.items():
+        module = importlib.import_module(module_name)
+        module.add_arguments(eval_sub.add_parser(name, help=module.__doc__.strip().splitlines()[0]))
     return parser
 
 
@@ -83,6 +92,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             return _demo(args)
         if args.command == "show":
             return _show(args)
+        if args.command == "eval":
+            return importlib.import_module(EVAL_COMMANDS[args.benchmark]).run(args)
         return _bench(args)
     except (ValueError, FileNotFoundError) as err:
         print(f"ovsg: error: {err}", file=sys.stderr)
@@ -121,7 +132,9 @@ def _ground(args: argparse.Namespace) -> int:
                 "no match"
                 if m is None
                 else (
-                    f"{m['label']} (id {m['id']}) via {e['relation']}: "
+                    f"{m['label']} (id {m['id']})"
+                + (f" & {e['matched2']['label']} (id {e['matched2']['id']})" if "matched2" in e else "")
+                + f" via {e['relation']}: "
                     f"node {e['node_likelihood']:.3f}, edge {e['edge_likelihood']:.3f}"
                 )
             )

@@ -13,8 +13,9 @@ from ovsg.registry import Registry
 
 #: Which encoder of an ``EncoderSet`` encodes a node's text.
 NodeEncoderRole = Literal["object", "name"]
-#: How a relation is compared: by the pose pair (spatial scorer) or by its text's word vectors.
-RelationEncoderRole = Literal["pose", "words"]
+#: How a relation is compared: by the pose pair (spatial scorer), by its text's word vectors, or by
+#: ranking the candidates against each other (superlatives: "closest", "largest").
+RelationEncoderRole = Literal["pose", "words", "rank"]
 
 
 @dataclass(frozen=True)
@@ -66,3 +67,4 @@ register_node_type("agent", "name", "a person or robot, known by name")
 register_node_type("region", "name", "a place that contains objects: a table top, a room, a building")
 register_relation_type("spatial", "pose", "positional; scored from the two nodes' boxes")
 register_relation_type("abstract", "words", "ownership, preference, affordance; compared by word vectors")
+register_relation_type("superlative", "rank", "compares the candidates with each other: closest, farthest, largest")

@@ -21,13 +21,22 @@ from ovsg.graph.scene_graph import Node, SceneGraph
 from ovsg.graph.types import relation_type
 from ovsg.grounding.config import GroundingConfig
 from ovsg.grounding.match_table import EdgePairs, MatchTable
-from ovsg.query.dsl import format_dsl, parse_dsl
-from ovsg.query.graph import Neighbour, QueryGraph
+from ovsg.query.dsl import format_edge, parse_dsl
+from ovsg.query.graph import Neighbour, QueryGraph, QueryNode
 from ovsg.scorers.graph_scorers import SCORERS, ScoredCandidates
 from ovsg.spatial.frames import WORLD_LOOK, look_for_anchor, to_frame
+from ovsg.spatial.rules import between_margin
 from ovsg.spatial.scorer import SPATIAL_SCORERS, SpatialScorer
+from ovsg.spatial.superlatives import goodness, read_superlative
 
 log = logging.getLogger(__name__)
+
+#: "between": nearest anchors of each name paired per candidate (BETWEEN_K**2 triples at most).
+BETWEEN_K = 8
+#: Softness (m) of the between margin.
+BETWEEN_TEMPERATURE = 0.1
+#: Superlatives compare every candidate with each anchor; anchors beyond this many best name matches are ignored.
+MAX_SUPERLATIVE_ANCHORS = 64
 
 
 class GroundingError(ValueError):
@@ -104,78 +113,136 @@ class Grounder:
 
     # ----------------------------------------------------------------- stage 2
     def _edge_pairs(self, neighbour: Neighbour, candidates: np.ndarray) -> EdgePairs:
-        pool, pool_dist = self._name_distances(neighbour.node.name, neighbour.node.type)
-        node_dist_of = np.full(len(self.graph), np.inf)
-        node_dist_of[pool] = pool_dist
-        edge = neighbour.edge
-        if relation_type(edge.type).encoder == "pose":
-            self.spatial.check_phrase(edge.phrase)
-            if len(pool):
-                close = pool_dist <= pool_dist.min() + self.config.anchor_margin
-                pool = pool[close]
-            owner, other = self._nearest_pairs(candidates, pool)
-            edge_dist = self._spatial_distance(neighbour, candidates[owner], other)
-            relation = np.full(len(owner), -1, dtype=np.int64)
-        else:
-            owner, other, relation, edge_dist = self._stated_pairs(neighbour, candidates)
-            keep = np.isfinite(node_dist_of[other])
-            owner, other, relation, edge_dist = owner[keep], other[keep], relation[keep], edge_dist[keep]
-        return EdgePairs(neighbour, owner, other, node_dist_of[other], edge_dist, relation)
+        role = relation_type(neighbour.edge.type).encoder
+        if role == "words":
+            return self._stated_pairs(neighbour, candidates)
+        if role == "rank":
+            return self._superlative_pairs(neighbour, candidates)
+        if len(neighbour.nodes) == 2:
+            return self._between_pairs(neighbour, candidates)
+        return self._pose_pairs(neighbour, candidates)
 
-    def _nearest_pairs(self, candidates: np.ndarray, pool: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Each candidate with its nearest ``neighbour_k`` pool nodes (all when the pool is small).
+    def _anchor_pool(self, node: QueryNode) -> tuple[np.ndarray, np.ndarray]:
+        """Scene nodes that may play a query node: those within ``anchor_margin`` of its best name match."""
+        pool, dist = self._name_distances(node.name, node.type)
+        if len(pool):
+            close = dist <= dist.min() + self.config.anchor_margin
+            pool, dist = pool[close], dist[close]
+        return pool, dist
+
+    def _pose_pairs(self, neighbour: Neighbour, candidates: np.ndarray) -> EdgePairs:
+        """Binary spatial relation: each candidate with its nearest anchors, scored by the spatial scorer."""
+        self.spatial.check_phrase(neighbour.edge.phrase)
+        pool, pool_dist = self._anchor_pool(neighbour.node)
+        owner, pos = self._nearest(candidates, pool, self.config.neighbour_k)
+        other = pool[pos]
+        cand = candidates[owner]
+        subject, anchor = (cand, other) if neighbour.target_is_subject else (other, cand)
+        p = self._spatial_likelihood(neighbour.edge.phrase, subject, anchor)
+        return EdgePairs(neighbour, "pose", owner, other, pool_dist[pos], 1.0 - p, np.full(len(owner), -1))
+
+    def _between_pairs(self, neighbour: Neighbour, candidates: np.ndarray) -> EdgePairs:
+        """Ternary "between": each candidate with pairs of its nearest anchors of both names."""
+        first, first_dist = self._anchor_pool(neighbour.nodes[0])
+        second, second_dist = self._anchor_pool(neighbour.nodes[1])
+        k = max(1, min(self.config.neighbour_k, BETWEEN_K))
+        owner1, pos1 = self._nearest(candidates, first, k)
+        owner2, pos2 = self._nearest(candidates, second, k)
+        # every first anchor of a candidate with every second anchor of the same candidate
+        same = owner1[:, None] == owner2[None, :]
+        i1, i2 = np.nonzero(same)
+        owner = owner1[i1]
+        a1, a2 = first[pos1[i1]], second[pos2[i2]]
+        keep = a1 != a2
+        owner, a1, a2 = owner[keep], a1[keep], a2[keep]
+        node_dist = first_dist[pos1[i1]][keep] + second_dist[pos2[i2]][keep]
+        boxes = self.graph.boxes
+        margin = between_margin(boxes[candidates[owner]], boxes[a1], boxes[a2])
+        p = 0.5 * (1.0 + np.tanh(0.5 * margin / BETWEEN_TEMPERATURE))
+        return EdgePairs(neighbour, "between", owner, a1, node_dist, 1.0 - p, np.full(len(owner), -1), a2)
+
+    def _superlative_pairs(self, neighbour: Neighbour, candidates: np.ndarray) -> EdgePairs:
+        """Superlatives rank the candidates against each other (per anchor when there is one)."""
+        sup = read_superlative(neighbour.edge.phrase)
+        boxes = self.graph.boxes
+        c = len(candidates)
+        if not sup.anchored:
+            if neighbour.nodes:
+                raise GroundingError(f"the superlative {neighbour.edge.phrase!r} takes no reference entity")
+            good = goodness(sup, boxes[candidates])
+            p = np.exp(-(good.max() - good) / sup.scale)
+            owner = np.arange(c)
+            return EdgePairs(neighbour, "rank", owner, candidates, np.zeros(c), 1.0 - p, np.full(c, -1))
+        if not neighbour.nodes:
+            raise GroundingError(f"the superlative {neighbour.edge.phrase!r} needs a reference entity")
+        pool, pool_dist = self._anchor_pool(neighbour.node)
+        pool, pool_dist = pool[:MAX_SUPERLATIVE_ANCHORS], pool_dist[:MAX_SUPERLATIVE_ANCHORS]
+        owner = np.repeat(np.arange(c), len(pool))
+        pos = np.tile(np.arange(len(pool)), c)
+        other = pool[pos]
+        keep = other != candidates[owner]
+        owner, pos, other = owner[keep], pos[keep], other[keep]
+        good = goodness(sup, boxes[candidates[owner]], boxes[other])
+        best = np.full(len(pool), -np.inf)
+        np.maximum.at(best, pos, good)  # the best candidate for each anchor
+        p = np.exp(-(best[pos] - good) / sup.scale)
+        return EdgePairs(neighbour, "rank", owner, other, pool_dist[pos], 1.0 - p, np.full(len(owner), -1))
+
+    def _nearest(self, candidates: np.ndarray, pool: np.ndarray, k: int) -> tuple[np.ndarray, np.ndarray]:
+        """Each candidate with its nearest ``k`` pool nodes, itself excluded (all when the pool is small).
 
         Shapes:
-            candidates: (C,), pool: (Q,) -> owner: (P,) positions into candidates, other: (P,) node indices.
+            candidates: (C,), pool: (Q,) -> owner: (P,) positions into candidates, pos: (P,) positions into pool.
         """
-        k = self.config.neighbour_k
         if len(pool) == 0:
             empty = np.zeros(0, dtype=np.int64)
             return empty, empty
         if len(pool) <= k + 1:
             owner = np.repeat(np.arange(len(candidates)), len(pool))
-            other = np.tile(pool, len(candidates))
+            pos = np.tile(np.arange(len(pool)), len(candidates))
         else:
             centers = self.graph.centers
-            _, pos = cKDTree(centers[pool]).query(centers[candidates], k=k + 1)  # +1: a candidate may be in the pool
+            _, nearest = cKDTree(centers[pool]).query(
+                centers[candidates], k=k + 1
+            )  # +1: a candidate may be in the pool
             owner = np.repeat(np.arange(len(candidates)), k + 1)
-            other = pool[pos.reshape(-1)]
-        keep = other != candidates[owner]
-        return owner[keep], other[keep]
+            pos = nearest.reshape(-1)
+        keep = pool[pos] != candidates[owner]
+        return owner[keep], pos[keep]
 
-    def _spatial_distance(self, neighbour: Neighbour, cand: np.ndarray, other: np.ndarray) -> np.ndarray:
-        """1 - likelihood that the edge's phrase describes each pose pair, in the configured frame."""
-        if len(cand) == 0:
+    def _spatial_likelihood(self, phrase: str, subject: np.ndarray, anchor: np.ndarray) -> np.ndarray:
+        """Likelihood that ``phrase`` describes each (subject, anchor) pose pair, in the configured frame."""
+        if len(subject) == 0:
             return np.zeros(0)
-        subject, anchor = (cand, other) if neighbour.target_is_subject else (other, cand)
         if self.config.frame == "anchor":
             look = look_for_anchor(self.graph.facing[anchor])
         else:
             look = np.broadcast_to(WORLD_LOOK, (len(anchor), 2))
         origin = self.graph.centers[anchor, :2]
         boxes = self.graph.boxes
-        p = self.spatial.score(
-            neighbour.edge.phrase, to_frame(boxes[subject], look, origin), to_frame(boxes[anchor], look, origin)
-        )
-        return 1.0 - p
+        return self.spatial.score(phrase, to_frame(boxes[subject], look, origin), to_frame(boxes[anchor], look, origin))
 
-    def _stated_pairs(
-        self, neighbour: Neighbour, candidates: np.ndarray
-    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    def _stated_pairs(self, neighbour: Neighbour, candidates: np.ndarray) -> EdgePairs:
         """Pairs joined by a stated relation of the edge's type, in the edge's direction."""
         table = self.graph.relations.get(neighbour.edge.type)
+        empty = np.zeros(0, dtype=np.int64)
         if table is None:
-            empty = np.zeros(0, dtype=np.int64)
-            return empty, empty, empty, np.zeros(0)
+            return EdgePairs(neighbour, "stated", empty, empty, np.zeros(0), np.zeros(0), empty)
         position = np.full(len(self.graph), -1, dtype=np.int64)
         position[candidates] = np.arange(len(candidates))
-        own_end, other_end = (
-            (table.subject, table.object) if neighbour.target_is_subject else (table.object, table.subject)
-        )
+        if neighbour.target_is_subject:
+            own_end, other_end = table.subject, table.object
+        else:
+            own_end, other_end = table.object, table.subject
         rows = np.flatnonzero(position[own_end] >= 0)
+        pool, pool_dist = self._name_distances(neighbour.node.name, neighbour.node.type)
+        node_dist_of = np.full(len(self.graph), np.inf)
+        node_dist_of[pool] = pool_dist
+        rows = rows[np.isfinite(node_dist_of[other_end[rows]])]  # the other end must be of the query node's type
         q = self.graph.encoders.for_relation_type(neighbour.edge.type).encode_one(neighbour.edge.phrase)
         edge_dist = 1.0 - table.features[rows] @ q
-        return position[own_end[rows]], other_end[rows], rows, edge_dist
+        other = other_end[rows]
+        return EdgePairs(neighbour, "stated", position[own_end[rows]], other, node_dist_of[other], edge_dist, rows)
 
     # ----------------------------------------------------------------- output
     def _result(self, query: QueryGraph, table: MatchTable, scored: ScoredCandidates, i: int) -> GroundingResult:
@@ -191,23 +258,31 @@ class Grounder:
             "edges": [],
         }
         for edge, best in zip(table.edges, scored.best_pair):
-            entry: dict[str, Any] = {
-                "query": format_dsl(QueryGraph(query.target, (edge.neighbour.edge,))).split("\n")[1]
-            }
+            entry: dict[str, Any] = {"query": format_edge(edge.neighbour.edge)}
             p = int(best[i])
             if p < 0:
                 entry["matched"] = None
             else:
-                other = self.graph.nodes[edge.scene_node[p]]
                 nd, ed = float(edge.node_dist[p]), float(edge.edge_dist[p])
-                rel = int(edge.relation[p])
+                matched = [edge.scene_node[p]] + ([edge.scene_node2[p]] if edge.scene_node2 is not None else [])
                 entry.update(
-                    matched={"id": other.id, "type": other.type, "label": other.text},
-                    relation="pose pair" if rel < 0 else self.graph.relations[edge.neighbour.edge.type].texts[rel],
+                    matched=_node_ref(self.graph.nodes[matched[0]]),
+                    relation=self._relation_label(edge, p),
                     node_distance=round(nd, 4),
                     edge_distance=round(ed, 4),
                     node_likelihood=round(float(np.exp(-nd / cfg.sigma_v)), 4),
                     edge_likelihood=round(float(np.exp(-ed / cfg.sigma_e)), 4),
                 )
+                if len(matched) == 2:
+                    entry["matched2"] = _node_ref(self.graph.nodes[matched[1]])
             explanation["edges"].append(entry)
         return GroundingResult(node=node, score=float(scored.scores[i]), explanation=explanation)
+
+    def _relation_label(self, edge: EdgePairs, p: int) -> str:
+        if edge.kind == "stated":
+            return self.graph.relations[edge.neighbour.edge.type].texts[int(edge.relation[p])]
+        return {"pose": "pose pair", "between": "position between the two", "rank": "rank among candidates"}[edge.kind]
+
+
+def _node_ref(node: Node) -> dict[str, Any]:
+    return {"id": node.id, "type": node.type, "label": node.text}

@@ -8,28 +8,36 @@ scorer reduces these to one score per candidate without touching the scene again
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Literal
 
 import numpy as np
 
 from ovsg.query.graph import Neighbour
 
+#: How an edge's pairs were found and scored.
+PairKind = Literal["pose", "between", "stated", "rank"]
+
 
 @dataclass
 class EdgePairs:
-    """The pairs that could play one query neighbour.
+    """The pairs (or triples) that could play one query relation of the target.
 
     Shapes:
         owner: (P,) position of the candidate in ``MatchTable.candidates``;
-        scene_node: (P,) scene node index; node_dist, edge_dist: (P,);
-        relation: (P,) index into the scene's relation table of the edge's type, -1 for a pose pair.
+        scene_node: (P,) scene node playing the relation's other entity (the candidate itself
+            for a superlative about the target alone); scene_node2: (P,) the second anchor of
+            "between", else -1; node_dist: (P,) summed over the entities; edge_dist: (P,);
+        relation: (P,) row in the scene's relation table for stated relations, else -1.
     """
 
     neighbour: Neighbour
+    kind: PairKind
     owner: np.ndarray
     scene_node: np.ndarray
     node_dist: np.ndarray
     edge_dist: np.ndarray
     relation: np.ndarray
+    scene_node2: np.ndarray | None = None
 
 
 @dataclass

@@ -30,30 +30,60 @@ class QueryNode:
 
 @dataclass(frozen=True)
 class QueryEdge:
-    """``subject --phrase [type]--> object``: "cup -- right to -- espresso machine" says the cup is right of it."""
+    """``subject --phrase [type]--> object``: "cup -- right to -- espresso machine" says the cup is right of it.
+
+    Two shapes go beyond a binary relation: a ternary relation ("between the lamp and the mug")
+    names a second object in ``object2``; a superlative about the subject alone ("largest")
+    has no object.
+    """
 
     subject: QueryNode
     phrase: str
-    object: QueryNode
+    object: QueryNode | None
     type: str = "spatial"
+    object2: QueryNode | None = None
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "phrase", " ".join(self.phrase.split()))
         object.__setattr__(self, "type", relation_type(self.type).name)
         if not self.phrase:
             raise ValueError("a query relation needs a non-empty phrase")
-        if self.subject.key == self.object.key:
+        if self.object is None:
+            if self.type != "superlative":
+                raise ValueError(f"relation '{self.phrase}' needs an object; only a superlative may stand alone")
+            if self.object2 is not None:
+                raise ValueError("a second object needs a first one")
+            return
+        keys = [n.key for n in (self.subject, self.object, self.object2) if n is not None]
+        if len(set(keys)) != len(keys):
             raise ValueError(f"relation '{self.phrase}' links {self.subject.name!r} to itself")
+        if self.object2 is not None and self.type != "spatial":
+            raise ValueError(f"only spatial relations take two objects, not {self.type} '{self.phrase}'")
+
+    @property
+    def objects(self) -> tuple[QueryNode, ...]:
+        return tuple(n for n in (self.object, self.object2) if n is not None)
 
 
 @dataclass(frozen=True)
 class Neighbour:
-    """A query node next to the target, seen from the target's side of its edge."""
+    """A query relation of the target, seen from the target's side.
 
-    node: QueryNode
+    ``nodes`` are the other entities of the relation: one for a binary relation, two for
+    "between", none for a superlative about the target alone.
+    """
+
+    nodes: tuple[QueryNode, ...]
     edge: QueryEdge
     #: True when the target is the edge's subject ("target -- left of -- X").
     target_is_subject: bool
+
+    @property
+    def node(self) -> QueryNode:
+        """The single other entity of a binary relation."""
+        if len(self.nodes) != 1:
+            raise ValueError(f"relation '{self.edge.phrase}' has {len(self.nodes)} other entities, not one")
+        return self.nodes[0]
 
 
 @dataclass(frozen=True)
@@ -62,25 +92,26 @@ class QueryGraph:
     edges: tuple[QueryEdge, ...] = ()
 
     def neighbours(self) -> list[Neighbour]:
-        """The target's direct neighbours (the star that matching scores)."""
+        """The target's relations (the star that matching scores)."""
         out = []
         for edge in self.edges:
             if edge.subject.key == self.target.key:
-                out.append(Neighbour(edge.object, edge, True))
-            elif edge.object.key == self.target.key:
-                out.append(Neighbour(edge.subject, edge, False))
+                out.append(Neighbour(edge.objects, edge, True))
+            elif edge.object is not None and edge.object.key == self.target.key and edge.object2 is None:
+                out.append(Neighbour((edge.subject,), edge, False))
         return out
 
     def star(self) -> QueryGraph:
         """The star around the target: edges that do not touch it are dropped (and logged)."""
-        kept = tuple(e for e in self.edges if self.target.key in (e.subject.key, e.object.key))
+        touching = {id(n.edge) for n in self.neighbours()}
+        kept = tuple(e for e in self.edges if id(e) in touching)
         for edge in self.edges:
-            if edge not in kept:
+            if id(edge) not in touching:
                 log.info(
-                    "query edge '%s -- %s -- %s' does not touch the target %r; matching uses the target's star",
+                    "query edge '%s -- %s -- %s' does not touch the target %r; matching uses its star",
                     edge.subject.name,
                     edge.phrase,
-                    edge.object.name,
+                    " & ".join(n.name for n in edge.objects),
                     self.target.name,
                 )
         return QueryGraph(self.target, kept)

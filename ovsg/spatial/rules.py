@@ -109,3 +109,27 @@ def holds(relations: tuple[str, ...], subject: np.ndarray, anchor: np.ndarray) -
     for rel in relations:
         out &= margin(rel, subject, anchor) > 0
     return out
+
+
+#: Smallest half-width (m) of the corridor between two anchors in which a target is "between" them.
+BETWEEN_HALF_WIDTH = 0.5
+
+
+def between_margin(subject: np.ndarray, anchor1: np.ndarray, anchor2: np.ndarray) -> np.ndarray:
+    """Signed margin (m) of "subject between anchor1 and anchor2", judged in the floor plane.
+
+    The subject's centre must project inside the segment joining the anchors' centres and lie
+    within a corridor around it (half-width: half the segment, at least ``BETWEEN_HALF_WIDTH``).
+
+    Shapes:
+        subject, anchor1, anchor2: (M, 6) -> (M,)
+    """
+    c = centers(np.atleast_2d(subject))[:, :2]
+    p1 = centers(np.atleast_2d(anchor1))[:, :2]
+    p2 = centers(np.atleast_2d(anchor2))[:, :2]
+    seg = p2 - p1
+    length = np.linalg.norm(seg, axis=1)
+    t = np.einsum("md,md->m", c - p1, seg) / np.maximum(length**2, 1e-9)
+    perp = np.linalg.norm(c - (p1 + t[:, None] * seg), axis=1)
+    half_width = np.maximum(BETWEEN_HALF_WIDTH, 0.5 * length)
+    return np.minimum.reduce([t * length, (1.0 - t) * length, half_width - perp])

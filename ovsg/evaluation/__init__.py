@@ -1,0 +1,1 @@
+"""Benchmarks behind ``ovsg eval``: one module per benchmark, each with ``add_arguments`` and ``run``."""

@@ -1,0 +1,80 @@
+"""Superlatives: relations that compare the candidates with each other.
+
+"The chair closest to the door" is not a property of one chair: it ranks every chair
+by its distance to the door. A superlative names a measure and a direction; the
+grounding engine turns each candidate's measure into a likelihood relative to the best
+candidate, ``exp(-(best - goodness) / scale)``.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+from functools import lru_cache
+
+import numpy as np
+
+from ovsg.graph.box import centers, sizes
+from ovsg.spatial.keywords import UnknownPhraseError
+
+
+@dataclass(frozen=True)
+class Superlative:
+    #: What is compared: distance to an anchor, or a property of the candidate itself.
+    measure: str
+    #: True when the largest measure wins ("farthest", "largest").
+    maximise: bool
+    #: How much worse than the best (in the measure's unit) costs a factor e.
+    scale: float
+
+    @property
+    def anchored(self) -> bool:
+        return self.measure == "distance"
+
+
+_WORDS: dict[str, Superlative] = {}
+for _words, _sup in [
+    ("closest nearest closer nearer", Superlative("distance", False, 0.5)),
+    ("farthest furthest farther further", Superlative("distance", True, 0.5)),
+    ("largest biggest larger bigger", Superlative("log_volume", True, 0.5)),
+    ("smallest tiniest smaller", Superlative("log_volume", False, 0.5)),
+    ("tallest taller", Superlative("height", True, 0.2)),
+    ("shortest shorter", Superlative("height", False, 0.2)),
+    ("highest higher topmost uppermost", Superlative("z", True, 0.2)),
+    ("lowest lower bottommost", Superlative("z", False, 0.2)),
+    ("leftmost", Superlative("x", False, 0.3)),
+    ("rightmost", Superlative("x", True, 0.3)),
+    ("frontmost", Superlative("y", False, 0.3)),
+    ("backmost rearmost", Superlative("y", True, 0.3)),
+]:
+    for _w in _words.split():
+        _WORDS[_w] = _sup
+
+
+@lru_cache(maxsize=1024)
+def read_superlative(phrase: str) -> Superlative:
+    """The superlative a phrase names ("closest to", "the farthest from", "largest")."""
+    found = {_WORDS[w] for w in re.findall(r"[a-z]+", phrase.lower()) if w in _WORDS}
+    if len(found) != 1:
+        problem = "names no superlative" if not found else "names several superlatives"
+        raise UnknownPhraseError(f"the superlative {phrase!r} {problem}; known words: {', '.join(sorted(_WORDS))}")
+    return found.pop()
+
+
+def goodness(sup: Superlative, subject: np.ndarray, anchor: np.ndarray | None = None) -> np.ndarray:
+    """How well each subject satisfies the superlative (larger is better).
+
+    Shapes:
+        subject: (M, 6), anchor: (M, 6) for anchored superlatives -> (M,)
+    """
+    if sup.anchored:
+        if anchor is None:
+            raise ValueError("this superlative compares distances to an anchor, but none was given")
+        value = np.linalg.norm(centers(subject) - centers(anchor), axis=1)
+    elif sup.measure == "log_volume":
+        value = np.log(np.prod(np.maximum(sizes(subject), 1e-3), axis=1)) / 3.0
+    elif sup.measure == "height":
+        value = sizes(subject)[:, 2]
+    else:
+        value = centers(subject)[:, "xyz".index(sup.measure)]
+    return value if sup.maximise else -value
