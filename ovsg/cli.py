@@ -133,8 +133,8 @@ def _ground(args: argparse.Namespace) -> int:
                 if m is None
                 else (
                     f"{m['label']} (id {m['id']})"
-                + (f" & {e['matched2']['label']} (id {e['matched2']['id']})" if "matched2" in e else "")
-                + f" via {e['relation']}: "
+                    + (f" & {e['matched2']['label']} (id {e['matched2']['id']})" if "matched2" in e else "")
+                    + f" via {e['relation']}: "
                     f"node {e['node_likelihood']:.3f}, edge {e['edge_likelihood']:.3f}"
                 )
             )

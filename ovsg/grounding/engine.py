@@ -16,6 +16,7 @@ from typing import Any
 
 import numpy as np
 from scipy.spatial import cKDTree
+from scipy.special import expit
 
 from ovsg.graph.scene_graph import Node, SceneGraph
 from ovsg.graph.types import relation_type
@@ -25,7 +26,7 @@ from ovsg.query.dsl import format_edge, parse_dsl
 from ovsg.query.graph import Neighbour, QueryGraph, QueryNode
 from ovsg.scorers.graph_scorers import SCORERS, ScoredCandidates
 from ovsg.spatial.frames import WORLD_LOOK, look_for_anchor, to_frame
-from ovsg.spatial.rules import between_margin
+from ovsg.spatial.rules import between_fraction
 from ovsg.spatial.scorer import SPATIAL_SCORERS, SpatialScorer
 from ovsg.spatial.superlatives import goodness, read_superlative
 
@@ -33,7 +34,9 @@ log = logging.getLogger(__name__)
 
 #: "between": nearest anchors of each name paired per candidate (BETWEEN_K**2 triples at most).
 BETWEEN_K = 8
-#: Softness (m) of the between margin.
+#: "between" holds when more than this share of the target's footprint lies between the anchors ...
+BETWEEN_MIN_SHARE = 0.5
+#: ... judged this softly.
 BETWEEN_TEMPERATURE = 0.1
 #: Superlatives compare every candidate with each anchor; anchors beyond this many best name matches are ignored.
 MAX_SUPERLATIVE_ANCHORS = 64
@@ -157,8 +160,8 @@ class Grounder:
         owner, a1, a2 = owner[keep], a1[keep], a2[keep]
         node_dist = first_dist[pos1[i1]][keep] + second_dist[pos2[i2]][keep]
         boxes = self.graph.boxes
-        margin = between_margin(boxes[candidates[owner]], boxes[a1], boxes[a2])
-        p = 0.5 * (1.0 + np.tanh(0.5 * margin / BETWEEN_TEMPERATURE))
+        inside = between_fraction(boxes[candidates[owner]], boxes[a1], boxes[a2])
+        p = expit((inside - BETWEEN_MIN_SHARE) / BETWEEN_TEMPERATURE)
         return EdgePairs(neighbour, "between", owner, a1, node_dist, 1.0 - p, np.full(len(owner), -1), a2)
 
     def _superlative_pairs(self, neighbour: Neighbour, candidates: np.ndarray) -> EdgePairs:
@@ -219,8 +222,12 @@ class Grounder:
         else:
             look = np.broadcast_to(WORLD_LOOK, (len(anchor), 2))
         origin = self.graph.centers[anchor, :2]
-        boxes = self.graph.boxes
-        return self.spatial.score(phrase, to_frame(boxes[subject], look, origin), to_frame(boxes[anchor], look, origin))
+        boxes, facing = self.graph.boxes, self.graph.facing
+        return self.spatial.score(
+            phrase,
+            to_frame(boxes[subject], look, origin, facing[subject]),
+            to_frame(boxes[anchor], look, origin, facing[anchor]),
+        )
 
     def _stated_pairs(self, neighbour: Neighbour, candidates: np.ndarray) -> EdgePairs:
         """Pairs joined by a stated relation of the edge's type, in the edge's direction."""

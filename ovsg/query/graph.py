@@ -54,8 +54,8 @@ class QueryEdge:
             if self.object2 is not None:
                 raise ValueError("a second object needs a first one")
             return
-        keys = [n.key for n in (self.subject, self.object, self.object2) if n is not None]
-        if len(set(keys)) != len(keys):
+        # the two anchors may share a name: "between two bottles" is two bottles of the scene
+        if self.subject.key in {n.key for n in self.objects}:
             raise ValueError(f"relation '{self.phrase}' links {self.subject.name!r} to itself")
         if self.object2 is not None and self.type != "spatial":
             raise ValueError(f"only spatial relations take two objects, not {self.type} '{self.phrase}'")

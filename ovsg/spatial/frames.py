@@ -43,11 +43,41 @@ def look_for_viewer(viewer_xy: np.ndarray, target_xy: np.ndarray) -> np.ndarray:
     return np.where(norm > 1e-9, d / np.maximum(norm, 1e-9), WORLD_LOOK)
 
 
-def to_frame(boxes: np.ndarray, look: np.ndarray, origin: np.ndarray) -> np.ndarray:
-    """Express axis-aligned boxes in a frame; a rotated box becomes the box around its rotated corners.
+#: Below this |cos 2θ| an axis-aligned box cannot tell its own depth from its width (θ near 45°).
+MIN_RECOVERY_CONDITION = 0.5
+
+
+def own_footprint(boxes: np.ndarray, facing: np.ndarray) -> np.ndarray:
+    """Depth (along the facing) and width of objects whose axis-aligned box hides a known rotation.
+
+    An object of depth a and width b turned by θ has the axis-aligned footprint
+    W = a|cos θ| + b|sin θ|, D = a|sin θ| + b|cos θ|; this solves for (a, b). Where the
+    facing is unknown or θ is near 45° (ill-conditioned), NaN is returned.
 
     Shapes:
-        boxes: (M, 6), look: (M, 2) unit, origin: (M, 2) xy the frame rotates about -> (M, 6).
+        boxes: (M, 6), facing: (M, 2) unit or NaN -> (M, 2) [depth, width]
+    """
+    s = sizes(boxes)
+    c, n = np.abs(facing[:, 0]), np.abs(facing[:, 1])
+    det = c**2 - n**2
+    ok = np.isfinite(det) & (np.abs(det) >= MIN_RECOVERY_CONDITION)
+    safe = np.where(ok, det, 1.0)
+    depth = (c * s[:, 0] - n * s[:, 1]) / safe
+    width = (c * s[:, 1] - n * s[:, 0]) / safe
+    out = np.stack([depth, width], axis=1)
+    out[~ok] = np.nan
+    return np.maximum(out, 1e-3)
+
+
+def to_frame(boxes: np.ndarray, look: np.ndarray, origin: np.ndarray, facing: np.ndarray | None = None) -> np.ndarray:
+    """Express boxes in a frame: x to the speaker's right, y along ``look``, z up; about ``origin``.
+
+    The result is the axis-aligned box, in the new frame, around each footprint. Where a box's
+    own facing is known (and its footprint recoverable, see ``own_footprint``) its true
+    footprint is turned into the frame; otherwise its world axis-aligned footprint is.
+
+    Shapes:
+        boxes: (M, 6), look: (M, 2) unit, origin: (M, 2), facing: (M, 2) unit or NaN -> (M, 6).
     """
     right = np.stack([look[:, 1], -look[:, 0]], axis=1)  # (M, 2): look turned clockwise
     c = centers(boxes)
@@ -55,9 +85,19 @@ def to_frame(boxes: np.ndarray, look: np.ndarray, origin: np.ndarray) -> np.ndar
     rel = c[:, :2] - origin
     cx = np.einsum("md,md->m", rel, right)
     cy = np.einsum("md,md->m", rel, look)
-    # extent of the rotated footprint along the new axes
+    # extent of the world-axis-aligned footprint along the new axes
     ex = np.abs(right[:, 0]) * s[:, 0] + np.abs(right[:, 1]) * s[:, 1]
     ey = np.abs(look[:, 0]) * s[:, 0] + np.abs(look[:, 1]) * s[:, 1]
+    if facing is not None:
+        own = own_footprint(boxes, facing)  # (M, 2) depth, width
+        known = np.all(np.isfinite(own), axis=1)
+        if np.any(known):
+            u = facing[known]
+            v = np.stack([-u[:, 1], u[:, 0]], axis=1)
+            depth, width = own[known, 0], own[known, 1]
+            r, lk = right[known], look[known]
+            ex[known] = depth * np.abs(np.einsum("md,md->m", u, r)) + width * np.abs(np.einsum("md,md->m", v, r))
+            ey[known] = depth * np.abs(np.einsum("md,md->m", u, lk)) + width * np.abs(np.einsum("md,md->m", v, lk))
     lo = np.stack([cx - ex / 2, cy - ey / 2, boxes[:, 2]], axis=1)
     hi = np.stack([cx + ex / 2, cy + ey / 2, boxes[:, 5]], axis=1)
     return np.concatenate([lo, hi], axis=1)

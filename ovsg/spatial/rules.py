@@ -25,6 +25,9 @@ DIRECTIONAL = ("left", "right", "front", "behind")
 
 Margin = Callable[[np.ndarray, np.ndarray], np.ndarray]
 
+#: How fast (m per m of distance) the strip in which a lone direction is meant widens away from the anchor.
+LATERAL_FLARE = 0.18
+
 
 def _footprint_overlap(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """> 0 when the xy footprints of A and B overlap (the overlap's smaller side, m)."""
@@ -103,6 +106,25 @@ def margin(relation: str, subject: np.ndarray, anchor: np.ndarray) -> np.ndarray
     return MARGINS[relation](np.atleast_2d(subject), np.atleast_2d(anchor))
 
 
+def lateral_margin(relation: str, subject: np.ndarray, anchor: np.ndarray) -> np.ndarray:
+    """How far (m) the subject's centre lies inside the anchor's strip in a direction.
+
+    "The chair in front of the desk" means straight in front, not diagonally off to one side:
+    the strip is the anchor's own extent across the direction, widening with distance.
+
+    Shapes:
+        subject: (M, 6), anchor: (M, 6) -> (M,); > 0 inside the strip
+    """
+    if relation not in DIRECTIONAL:
+        raise ValueError(f"{relation!r} has no lateral strip; only {', '.join(DIRECTIONAL)} do")
+    across = 0 if relation in ("front", "behind") else 1
+    subject, anchor = np.atleast_2d(subject), np.atleast_2d(anchor)
+    offset = np.abs(centers(subject)[:, across] - centers(anchor)[:, across])
+    half_width = (anchor[:, 3 + across] - anchor[:, across]) / 2
+    along = np.maximum(margin(relation, subject, anchor), 0.0)
+    return half_width + LATERAL_FLARE * along - offset
+
+
 def holds(relations: tuple[str, ...], subject: np.ndarray, anchor: np.ndarray) -> np.ndarray:
     """Whether every one of ``relations`` holds. Shapes: (M, 6), (M, 6) -> (M,) bool."""
     out = np.ones(len(np.atleast_2d(subject)), dtype=bool)
@@ -111,25 +133,40 @@ def holds(relations: tuple[str, ...], subject: np.ndarray, anchor: np.ndarray) -
     return out
 
 
-#: Smallest half-width (m) of the corridor between two anchors in which a target is "between" them.
-BETWEEN_HALF_WIDTH = 0.5
+#: Points per side of the grid that samples a footprint for ``between_fraction``.
+BETWEEN_GRID = 5
 
 
-def between_margin(subject: np.ndarray, anchor1: np.ndarray, anchor2: np.ndarray) -> np.ndarray:
-    """Signed margin (m) of "subject between anchor1 and anchor2", judged in the floor plane.
+def between_fraction(subject: np.ndarray, anchor1: np.ndarray, anchor2: np.ndarray) -> np.ndarray:
+    """Share of the subject's footprint inside the convex hull of the two anchors' footprints.
 
-    The subject's centre must project inside the segment joining the anchors' centres and lie
-    within a corridor around it (half-width: half the segment, at least ``BETWEEN_HALF_WIDTH``).
+    "Between the lamp and the mug" is judged from above: the hull of two axis-aligned
+    rectangles A and B is the union over t in [0, 1] of the interpolated rectangles
+    (1 - t) A + t B, so a point is inside when the t-intervals its coordinates allow
+    (one linear inequality per bound) overlap. The footprint is sampled on a grid.
 
     Shapes:
-        subject, anchor1, anchor2: (M, 6) -> (M,)
+        subject, anchor1, anchor2: (M, 6) -> (M,) in [0, 1]
     """
-    c = centers(np.atleast_2d(subject))[:, :2]
-    p1 = centers(np.atleast_2d(anchor1))[:, :2]
-    p2 = centers(np.atleast_2d(anchor2))[:, :2]
-    seg = p2 - p1
-    length = np.linalg.norm(seg, axis=1)
-    t = np.einsum("md,md->m", c - p1, seg) / np.maximum(length**2, 1e-9)
-    perp = np.linalg.norm(c - (p1 + t[:, None] * seg), axis=1)
-    half_width = np.maximum(BETWEEN_HALF_WIDTH, 0.5 * length)
-    return np.minimum.reduce([t * length, (1.0 - t) * length, half_width - perp])
+    subject, a, b = (np.atleast_2d(x) for x in (subject, anchor1, anchor2))
+    g = (np.arange(BETWEEN_GRID) + 0.5) / BETWEEN_GRID
+    gx, gy = np.meshgrid(g, g, indexing="ij")
+    fx, fy = gx.reshape(-1), gy.reshape(-1)  # (G,)
+    px = subject[:, 0:1] + fx * (subject[:, 3:4] - subject[:, 0:1])  # (M, G)
+    py = subject[:, 1:2] + fy * (subject[:, 4:5] - subject[:, 1:2])
+    t_lo = np.zeros(px.shape)
+    t_hi = np.ones(px.shape)
+    for axis, p in ((0, px), (1, py)):
+        # lower bound: (1-t) loA + t loB <= p  ->  t (loB - loA) <= p - loA
+        # upper bound: p <= (1-t) hiA + t hiB  ->  t (hiA - hiB) <= hiA - p
+        for coef, rhs in (
+            (b[:, axis] - a[:, axis], p - a[:, axis : axis + 1]),
+            (a[:, 3 + axis] - b[:, 3 + axis], a[:, 3 + axis : 4 + axis] - p),
+        ):
+            coef = np.broadcast_to(coef[:, None], p.shape)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                bound = rhs / coef
+            t_hi = np.where(coef > 0, np.minimum(t_hi, bound), t_hi)
+            t_lo = np.where(coef < 0, np.maximum(t_lo, bound), t_lo)
+            t_hi = np.where((coef == 0) & (rhs < 0), -1.0, t_hi)  # constant bound violated
+    return (t_lo <= t_hi).mean(axis=1)

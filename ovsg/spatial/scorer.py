@@ -10,11 +10,15 @@ from __future__ import annotations
 from abc import ABC, abstractmethod
 
 import numpy as np
+from scipy.special import expit
 
 from ovsg.graph.box import box_gap
 from ovsg.registry import Registry
 from ovsg.spatial.keywords import base_relations_of
-from ovsg.spatial.rules import DIRECTIONAL, margin
+from ovsg.spatial.rules import DIRECTIONAL, lateral_margin, margin
+
+#: Relations for which, of two anchors that both satisfy it, the nearer one is meant.
+PROXIMAL = (*DIRECTIONAL, "near")
 
 
 class SpatialScorer(ABC):
@@ -41,17 +45,21 @@ SPATIAL_SCORERS: Registry[type[SpatialScorer]] = Registry("spatial scorer")
 class GeometricRuleScorer(SpatialScorer):
     """The geometric-rule baseline: keyword reading of the phrase, soft margins of the base rules.
 
-    Each asserted base relation contributes ``sigmoid(margin / temperature)``; a
-    directional relation is also discounted by the gap between the boxes, so that of
-    two cups left of a machine the one next to it is preferred.
+    Each asserted base relation contributes ``sigmoid(margin / temperature)``; a lone
+    direction ("in front of") also prefers the anchor's strip over the diagonals; a
+    directional relation (and "near") is also discounted by the gap between the boxes, so
+    that of two cups left of a machine the one next to it is preferred.
     """
 
     name = "rules"
 
-    def __init__(self, temperature: float = 0.05, proximity_scale: float = 3.0) -> None:
-        if temperature <= 0 or proximity_scale <= 0:
-            raise ValueError("temperature and proximity_scale must be positive")
+    def __init__(
+        self, temperature: float = 0.05, proximity_scale: float = 3.0, lateral_temperature: float = 0.2
+    ) -> None:
+        if min(temperature, proximity_scale, lateral_temperature) <= 0:
+            raise ValueError("temperature, proximity_scale and lateral_temperature must be positive")
         self.temperature = temperature
+        self.lateral_temperature = lateral_temperature
         self.proximity_scale = proximity_scale
 
     def check_phrase(self, phrase: str) -> None:
@@ -62,10 +70,12 @@ class GeometricRuleScorer(SpatialScorer):
         p = np.ones(len(subject))
         for rel in relations:
             p *= _sigmoid(margin(rel, subject, anchor) / self.temperature)
-        if any(rel in DIRECTIONAL for rel in relations):
+        if len(relations) == 1 and relations[0] in DIRECTIONAL:  # a lone direction: straight out, not diagonal
+            p *= _sigmoid(lateral_margin(relations[0], subject, anchor) / self.lateral_temperature)
+        if any(rel in PROXIMAL for rel in relations):
             p *= np.exp(-box_gap(subject, anchor) / self.proximity_scale)
         return p
 
 
 def _sigmoid(x: np.ndarray) -> np.ndarray:
-    return 0.5 * (1.0 + np.tanh(0.5 * x))
+    return expit(x)  # stays > 0 far into the tail, so distant pairs still rank instead of tying at 0

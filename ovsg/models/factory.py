@@ -1,0 +1,171 @@
+"""Model registry, presets, and the export format (``model.safetensors`` + ``config.json`` card).
+
+An architecture registers its ``nn.Module`` class in ``MODELS`` under its ``arch`` name;
+the class carries its frozen config dataclass as ``config_class``. A preset is a JSON
+file in ``ovsg/model_configs/`` with an explicit ``"arch"`` key and config fields.
+An export is a folder: the weights (safetensors, no pickle) and a card holding the arch,
+the full model config and whatever the trainer adds (encoder ids, phrase-table hash,
+data version, seed, metrics); ``load`` rebuilds the model from the card alone.
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+from dataclasses import asdict, fields
+from pathlib import Path
+from typing import Any
+
+import torch
+from torch import nn
+
+from ovsg.registry import Registry, normalise_name
+
+log = logging.getLogger(__name__)
+
+MODELS: Registry[type[nn.Module]] = Registry("model architecture")
+CONFIG_DIR = Path(__file__).resolve().parent.parent / "model_configs"
+#: Version of the export layout; bumped when the card's meaning changes.
+FORMAT_VERSION = 1
+WEIGHTS_FILE = "model.safetensors"
+CARD_FILE = "config.json"
+
+#: normalised preset name -> (file stem, preset document)
+_PRESETS: dict[str, tuple[str, dict[str, Any]]] = {}
+
+
+def _read_preset(path: Path) -> dict[str, Any]:
+    doc = json.loads(path.read_text(encoding="utf-8"))
+    if "arch" not in doc:
+        raise ValueError(f"model config {path}: missing the 'arch' key (one of: {', '.join(MODELS.names())})")
+    return doc
+
+
+def _rescan_model_configs() -> None:
+    for path in sorted(CONFIG_DIR.glob("*.json")):
+        _PRESETS[normalise_name(path.stem)] = (path.stem, _read_preset(path))
+
+
+def add_model_config(path: str | Path) -> str:
+    """Register a preset JSON file (named after its stem) without new code; returns the preset name."""
+    path = Path(path)
+    if not path.is_file():
+        raise FileNotFoundError(f"model config {str(path)!r} not found")
+    _PRESETS[normalise_name(path.stem)] = (path.stem, _read_preset(path))
+    return path.stem
+
+
+def list_models() -> list[str]:
+    """Names of the presets ``create_model`` accepts (the JSON file stems, e.g. ``srp_base``)."""
+    return sorted(stem for stem, _ in _PRESETS.values())
+
+
+def model_config(name: str) -> dict[str, Any]:
+    """A copy of a preset: ``{"arch": ..., <config fields>}``."""
+    key = normalise_name(name)
+    if key not in _PRESETS:
+        raise ValueError(f"unknown model {name!r}; choose one of: {', '.join(list_models())}")
+    return dict(_PRESETS[key][1])
+
+
+def build_config(arch: str, values: dict[str, Any]) -> Any:
+    """The architecture's config dataclass from plain values; unknown fields fail with the allowed ones."""
+    cls = MODELS.get(arch)
+    config_class = cls.config_class  # type: ignore[attr-defined]
+    allowed = {f.name for f in fields(config_class)}
+    unknown = sorted(set(values) - allowed)
+    if unknown:
+        raise ValueError(f"{arch}: unknown config field(s) {', '.join(unknown)}; allowed: {', '.join(sorted(allowed))}")
+    return config_class(**values)
+
+
+def create_model(name: str, **overrides: Any) -> nn.Module:
+    """A freshly initialised model from a preset (``list_models()``), with fields overridden by keyword."""
+    values = model_config(name)
+    arch = values.pop("arch")
+    values.update(overrides)
+    return MODELS.get(arch)(build_config(arch, values))
+
+
+def export(model: nn.Module, path: str | Path, card: dict[str, Any] | None = None) -> Path:
+    """Write ``model.safetensors`` and the ``config.json`` card to the folder ``path``.
+
+    ``format_version``, ``arch`` and ``model`` (the full config) are taken from the model,
+    so they cannot disagree with the weights; ``card`` adds the rest (JSON values only).
+    """
+    from safetensors.torch import save_model
+
+    arch = getattr(model, "arch", None)
+    if arch is None or arch not in MODELS:
+        raise ValueError(f"cannot export {type(model).__name__}: not a registered ovsg architecture")
+    reserved = {"format_version", "arch", "model"} & set(card or {})
+    if reserved:
+        raise ValueError(f"the card may not set {', '.join(sorted(reserved))}; export takes them from the model")
+    folder = Path(path)
+    folder.mkdir(parents=True, exist_ok=True)
+    doc = {"format_version": FORMAT_VERSION, "arch": arch, "model": asdict(model.config), **(card or {})}
+    text = json.dumps(doc, indent=2, sort_keys=False) + "\n"  # fails early on a non-JSON value
+    save_model(model, str(folder / WEIGHTS_FILE), metadata={"format": "pt", "arch": arch})
+    (folder / CARD_FILE).write_text(text, encoding="utf-8")
+    log.info("exported %s to %s", arch, folder)
+    return folder
+
+
+def read_card(path: str | Path) -> dict[str, Any]:
+    """The ``config.json`` card of an export folder, checked for format version and architecture."""
+    folder = Path(path)
+    card_file = folder / CARD_FILE
+    if not card_file.is_file() or not (folder / WEIGHTS_FILE).is_file():
+        raise FileNotFoundError(
+            f"{str(folder)!r} is not an ovsg export: it needs {WEIGHTS_FILE} and {CARD_FILE} "
+            "(written by ovsg.models.export, e.g. at the end of `python train/srp.py`)"
+        )
+    card = json.loads(card_file.read_text(encoding="utf-8"))
+    version = card.get("format_version")
+    if version != FORMAT_VERSION:
+        raise ValueError(f"{card_file}: format_version {version!r}, this ovsg reads {FORMAT_VERSION}")
+    if card.get("arch") not in MODELS:
+        raise ValueError(f"{card_file}: unknown arch {card.get('arch')!r}; this ovsg knows {', '.join(MODELS.names())}")
+    return card
+
+
+def load(path: str | Path) -> nn.Module:
+    """Rebuild an exported model from its card and load its weights strictly (eval mode, CPU)."""
+    from safetensors.torch import load_model
+
+    folder = Path(path)
+    card = read_card(folder)
+    model = MODELS.get(card["arch"])(build_config(card["arch"], dict(card["model"])))
+    try:
+        load_model(model, str(folder / WEIGHTS_FILE), strict=True, device="cpu")
+    except RuntimeError as err:
+        raise ValueError(
+            f"{folder / WEIGHTS_FILE} does not match the {card['arch']} model its card describes: {err}"
+        ) from err
+    return model.eval()
+
+
+def verify_card(card: dict[str, Any], expected: dict[str, Any], where: str | Path) -> None:
+    """Raise ``ValueError`` naming both values when a card entry (dotted key) differs from what is expected."""
+    for key, want in expected.items():
+        have: Any = card
+        for part in key.split("."):
+            have = have.get(part) if isinstance(have, dict) else None
+        if have != want:
+            raise ValueError(
+                f"checkpoint {where}: {key} is {have!r} in its card but {want!r} here; "
+                "use a checkpoint trained with this setting, or retrain (python train/srp.py)"
+            )
+
+
+def num_parameters(model: nn.Module) -> int:
+    return sum(p.numel() for p in model.parameters())
+
+
+def state_dicts_close(a: nn.Module, b: nn.Module, atol: float = 0.0) -> bool:
+    """Same keys and (all)close tensors; for tests and determinism checks."""
+    sa, sb = a.state_dict(), b.state_dict()
+    return sa.keys() == sb.keys() and all(torch.allclose(sa[k], sb[k], atol=atol, rtol=0) for k in sa)
+
+
+_rescan_model_configs()

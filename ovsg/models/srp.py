@@ -1,0 +1,156 @@
+"""Spatial Relationship Predictor (SRP): the likelihood that a relation phrase describes a pose pair.
+
+Reads top to bottom: the pose normalisation (the ONE function that training and
+inference share), an MLP block, the config, the model. A pose pair is two boxes,
+subject and anchor, already expressed in the pair's reference frame (frames.py: x to
+the speaker's right, y away from the speaker, z up, metres). The pose encoder (an MLP,
+five layers as in the paper) and the projection of the phrase's text feature meet in a
+predictor head; it is trained with binary cross-entropy on pairs labelled by the
+geometric rules (``train/srp.py``, ``data_synth/pose_pairs.py``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import torch
+import torch.nn.functional as F
+from torch import Tensor, nn
+
+from ovsg.models.factory import MODELS
+
+#: Centre, min and max of both boxes.
+POSE_DIM = 18
+
+
+def normalise_pose(subject: Tensor, anchor: Tensor, scale: float) -> Tensor:
+    """The 18-number pose pair, relative to the anchor's centre and softly compressed.
+
+    Every coordinate of both boxes (centre, min, max) is taken relative to the anchor's
+    centre, then mapped through ``asinh(x / scale)``: linear within about ``scale`` metres
+    of the anchor, logarithmic beyond, so a far object stays finite and ordered. Nothing is
+    divided by a box size, so a zero-extent box (a point, a flat picture) is as safe as any
+    other; and the metric scale that the rules' thresholds live in (the support tolerance,
+    the "near" distance) is kept, which dividing by the anchor's size would lose.
+
+    Shapes:
+        subject: (M, 6), anchor: (M, 6) ``[xmin, ymin, zmin, xmax, ymax, zmax]`` -> (M, 18)
+    """
+    origin = (anchor[:, :3] + anchor[:, 3:]) / 2  # (M, 3)
+    parts = []
+    for box in (subject, anchor):
+        lo, hi = box[:, :3] - origin, box[:, 3:] - origin  # (M, 3) each
+        parts += [(lo + hi) / 2, lo, hi]
+    return torch.asinh(torch.cat(parts, dim=1) / scale)  # (M, 18)
+
+
+class MLP(nn.Module):
+    """``layers`` linear layers with GELU between them (none after the last)."""
+
+    def __init__(self, d_in: int, d_hidden: int, d_out: int, layers: int, dropout: float = 0.0) -> None:
+        super().__init__()
+        dims = [d_in] + [d_hidden] * (layers - 1) + [d_out]
+        blocks: list[nn.Module] = []
+        for i in range(layers):
+            blocks.append(nn.Linear(dims[i], dims[i + 1]))
+            if i < layers - 1:
+                blocks.append(nn.GELU())
+                if dropout > 0:
+                    blocks.append(nn.Dropout(dropout))
+        self.net = nn.Sequential(*blocks)
+
+    def forward(self, x: Tensor) -> Tensor:
+        """Shapes: x: (..., d_in) -> (..., d_out)"""
+        return self.net(x)
+
+
+@dataclass(frozen=True)
+class SRPConfig:
+    #: D, the text encoder's feature size (MiniLM 384, CLIP ViT-B-32 512); must match the encoder.
+    text_dim: int = 384
+    #: Width of the pose encoder and of the text projection, and their output feature size H.
+    hidden: int = 128
+    #: Linear layers of the pose encoder MLP (the paper: 5).
+    pose_layers: int = 5
+    #: Linear layers of the projection of the phrase's text feature.
+    text_layers: int = 2
+    #: Width of the predictor head, where pose and phrase features are fused by a sum.
+    head_hidden: int = 128
+    #: Linear layers of the head after the fusion (the last one outputs the logit).
+    head_layers: int = 2
+    #: Dropout between hidden layers (training only).
+    dropout: float = 0.0
+    #: Metres: the knee of ``normalise_pose``'s asinh compression.
+    pose_scale: float = 1.0
+
+    def __post_init__(self) -> None:
+        for name in ("text_dim", "hidden", "pose_layers", "text_layers", "head_hidden", "head_layers"):
+            if not (isinstance(getattr(self, name), int) and getattr(self, name) >= 1):
+                raise ValueError(f"SRPConfig.{name} must be a positive integer, got {getattr(self, name)!r}")
+        if not 0.0 <= self.dropout < 1.0:
+            raise ValueError(f"SRPConfig.dropout must be in [0, 1), got {self.dropout}")
+        if not self.pose_scale > 0:
+            raise ValueError(f"SRPConfig.pose_scale must be positive (metres), got {self.pose_scale}")
+
+
+@MODELS.register("srp")
+class SRPModel(nn.Module):
+    """Pose encoder + text projection + predictor head -> one logit per (pose pair, phrase).
+
+    The head sums the projected pose and phrase features and passes them through an MLP,
+    so it is non-linear in both (a cosine would put "front" as far from "left front" as
+    from "behind"). ``grid_logits`` scores every pose against every phrase, encoding each
+    once; that is how training sees many phrases per pose and how one phrase is scored
+    against a scene's pairs in one batch.
+    """
+
+    arch = "srp"
+    config_class = SRPConfig
+
+    def __init__(self, config: SRPConfig) -> None:
+        super().__init__()
+        self.config = config
+        c = config
+        self.pose_encoder = MLP(POSE_DIM, c.hidden, c.hidden, c.pose_layers, c.dropout)
+        self.text_encoder = MLP(c.text_dim, c.hidden, c.hidden, c.text_layers, c.dropout)
+        self.fuse_pose = nn.Linear(c.hidden, c.head_hidden)
+        self.fuse_text = nn.Linear(c.hidden, c.head_hidden, bias=False)
+        self.head = MLP(c.head_hidden, c.head_hidden, 1, c.head_layers, c.dropout)
+
+    def pose_from_boxes(self, subject: Tensor, anchor: Tensor) -> Tensor:
+        """``normalise_pose`` with this model's scale. Shapes: (M, 6), (M, 6) -> (M, 18)"""
+        return normalise_pose(subject, anchor, self.config.pose_scale)
+
+    def encode_pose(self, pose: Tensor) -> Tensor:
+        """Shapes: pose: (B, 18) -> (B, head_hidden), ready to fuse."""
+        return self.fuse_pose(F.gelu(self.pose_encoder(pose)))
+
+    def encode_text(self, text: Tensor) -> Tensor:
+        """Shapes: text: (P, D) unit text features -> (P, head_hidden), ready to fuse."""
+        return self.fuse_text(F.gelu(self.text_encoder(text)))
+
+    def fuse(self, pose_feature: Tensor, text_feature: Tensor) -> Tensor:
+        """Logits from encoded features that broadcast against each other.
+
+        Shapes:
+            pose_feature: (..., head_hidden), text_feature: (..., head_hidden) -> (...)
+        """
+        return self.head(F.gelu(pose_feature + text_feature)).squeeze(-1)
+
+    def forward(self, pose: Tensor, text: Tensor) -> Tensor:
+        """Logit that row b's phrase describes row b's pose pair.
+
+        Shapes:
+            pose: (B, 18) from ``normalise_pose``, text: (B, D) unit text features -> logits (B,)
+        """
+        return self.fuse(self.encode_pose(pose), self.encode_text(text))
+
+    def grid_logits(self, pose: Tensor, text: Tensor) -> Tensor:
+        """Logits of every pose pair against every phrase.
+
+        Shapes:
+            pose: (B, 18), text: (P, D) -> logits (B, P)
+        """
+        p = self.encode_pose(pose)  # (B, Hh)
+        t = self.encode_text(text)  # (P, Hh)
+        return self.fuse(p[:, None, :], t[None, :, :])  # (B, P)

@@ -1,0 +1,163 @@
+"""The trained Spatial Relationship Predictor behind the ``SpatialScorer`` interface.
+
+``SRPScorer()`` loads the committed default checkpoint (``checkpoints/srp/srp_base``),
+builds the text encoder its card names, and refuses a checkpoint whose encoder,
+feature dimension or phrase table differ from what this installation has. A phrase
+is encoded once and cached; a batch of pose pairs is one forward pass. torch is
+imported only when a scorer is built, so registering it costs nothing.
+"""
+
+from __future__ import annotations
+
+import logging
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ovsg.encoders.base import TextEncoder, create_encoder
+from ovsg.spatial.phrases import load_phrase_table
+from ovsg.spatial.scorer import SPATIAL_SCORERS, SpatialScorer
+
+log = logging.getLogger(__name__)
+
+#: The exported default SRP (model.safetensors + config.json), committed with the repository.
+DEFAULT_CHECKPOINT = Path(__file__).resolve().parents[2] / "checkpoints" / "srp" / "srp_base"
+
+
+def canonical_phrase(phrase: str) -> str:
+    """Lower case, single spaces: the form the training phrases have."""
+    return " ".join(phrase.lower().split())
+
+
+@SPATIAL_SCORERS.register("srp")
+class SRPScorer(SpatialScorer):
+    """Likelihood that a free-form spatial phrase describes each pose pair, from a trained SRP."""
+
+    name = "srp"
+
+    def __init__(
+        self, checkpoint: str | Path = DEFAULT_CHECKPOINT, encoder_options: dict[str, str] | None = None
+    ) -> None:
+        """Load an exported SRP and the encoder its card names.
+
+        Args:
+            checkpoint: An export folder (``model.safetensors`` + ``config.json``).
+            encoder_options: Overrides of the card's encoder options, e.g. where a CLIP
+                checkpoint lives on this machine; the encoder id must still match the card.
+        """
+        from ovsg.models import load, read_card
+
+        folder = Path(checkpoint)
+        if not (folder / "config.json").is_file():
+            raise FileNotFoundError(
+                f"no SRP checkpoint at {str(folder)!r} (it needs model.safetensors and config.json); "
+                "train one with `python train/srp.py` or pass checkpoint=<export folder>"
+            )
+        card = read_card(folder)
+        spec = card.get("text_encoder") or {}
+        if "name" not in spec:
+            raise ValueError(f"checkpoint {folder}: its card names no text_encoder")
+        options = {**spec.get("options", {}), **(encoder_options or {})}
+        encoder = create_encoder(spec["name"], **{k: str(v) for k, v in options.items()})
+        check_card(card, encoder, folder)
+        self._setup(load(folder), encoder, card, folder)
+
+    @classmethod
+    def from_model(cls, model: Any, encoder: TextEncoder, card: dict[str, Any] | None = None) -> SRPScorer:
+        """A scorer around an in-memory model (used at the end of training, before export)."""
+        scorer = cls.__new__(cls)
+        scorer._setup(model, encoder, card or {}, None)
+        return scorer
+
+    def _setup(self, model: Any, encoder: TextEncoder, card: dict[str, Any], folder: Path | None) -> None:
+        self.model = model.eval()
+        self.encoder = encoder
+        self.card = card
+        self.checkpoint = folder
+        self._text_cache: dict[str, Any] = {}
+
+    # ------------------------------------------------------------------ SpatialScorer
+    def check_phrase(self, phrase: str) -> None:
+        """Any wording is welcome; only an empty phrase is refused."""
+        if not canonical_phrase(phrase):
+            raise ValueError("the SRP scorer needs a non-empty spatial phrase")
+
+    def score(self, phrase: str, subject: np.ndarray, anchor: np.ndarray) -> np.ndarray:
+        """Likelihood in [0, 1] that ``phrase`` describes each pair.
+
+        Shapes:
+            subject: (M, 6), anchor: (M, 6) boxes in the pair's frame -> (M,)
+        """
+        import torch
+
+        subject, anchor = _pairs(subject, anchor)
+        if len(subject) == 0:
+            return np.zeros(0)
+        text = self._text_feature(phrase)  # (1, Hh)
+        with torch.inference_mode():
+            pose = self.model.pose_from_boxes(torch.from_numpy(subject), torch.from_numpy(anchor)).float()
+            logits = self.model.fuse(self.model.encode_pose(pose), text)  # (M,)
+            return torch.sigmoid(logits).double().numpy()
+
+    # ------------------------------------------------------------------ batches of phrases
+    def score_grid(self, phrases: list[str], subject: np.ndarray, anchor: np.ndarray, batch: int = 4096) -> np.ndarray:
+        """Likelihoods of every pair against every phrase, each pose encoded once.
+
+        Shapes:
+            subject: (M, 6), anchor: (M, 6) -> (M, len(phrases))
+        """
+        import torch
+
+        subject, anchor = _pairs(subject, anchor)
+        text = torch.cat([self._text_feature(p) for p in phrases])  # (P, Hh)
+        out = np.zeros((len(subject), len(phrases)))
+        with torch.inference_mode():
+            for start in range(0, len(subject), batch):
+                s = torch.from_numpy(subject[start : start + batch])
+                a = torch.from_numpy(anchor[start : start + batch])
+                pose = self.model.encode_pose(self.model.pose_from_boxes(s, a).float())  # (b, Hh)
+                logits = self.model.fuse(pose[:, None, :], text[None, :, :])  # (b, P)
+                out[start : start + batch] = torch.sigmoid(logits).double().numpy()
+        return out
+
+    def _text_feature(self, phrase: str) -> Any:
+        """The phrase's projected text feature, cached. Shapes: returns (1, head_hidden)"""
+        import torch
+
+        key = canonical_phrase(phrase)
+        if not key:
+            raise ValueError("the SRP scorer needs a non-empty spatial phrase")
+        if key not in self._text_cache:
+            with torch.inference_mode():
+                x = torch.from_numpy(np.asarray(self.encoder.encode([key]), dtype=np.float32))
+                self._text_cache[key] = self.model.encode_text(x)
+        return self._text_cache[key]
+
+
+def check_card(card: dict[str, Any], encoder: TextEncoder, where: str | Path) -> None:
+    """Refuse a checkpoint whose encoder id, feature dimension or phrase table differ from this setup."""
+    from ovsg.models import verify_card
+
+    verify_card(card, {"text_encoder.id": encoder.encoder_id, "text_encoder.dim": encoder.dim}, where)
+    verify_card(card, {"model.text_dim": encoder.dim}, where)
+    table_spec = card.get("phrase_table") or {}
+    if "name" not in table_spec:
+        raise ValueError(f"checkpoint {where}: its card names no phrase_table")
+    try:
+        table = load_phrase_table(table_spec["name"])
+    except FileNotFoundError as err:
+        raise ValueError(
+            f"checkpoint {where} was trained on phrase table {table_spec['name']!r}, which this ovsg does not ship"
+        ) from err
+    verify_card(card, {"phrase_table.hash": table.hash}, where)
+
+
+def _pairs(subject: np.ndarray, anchor: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    subject = np.ascontiguousarray(np.atleast_2d(subject), dtype=np.float64)
+    anchor = np.ascontiguousarray(np.atleast_2d(anchor), dtype=np.float64)
+    if subject.shape != anchor.shape or subject.shape[-1] != 6:
+        raise ValueError(f"subject and anchor must both be (M, 6) boxes, got {subject.shape} and {anchor.shape}")
+    if not (np.all(np.isfinite(subject)) and np.all(np.isfinite(anchor))):
+        raise ValueError("pose pairs contain a NaN or infinite coordinate")
+    return subject, anchor
