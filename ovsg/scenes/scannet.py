@@ -44,8 +44,12 @@ class ScanNetScenes:
     """All ScanNet scans under a data root, read once and served by scene id."""
 
     def __init__(self, data_root: str | Path | None = None) -> None:
-        self.data_root = Path(data_root) if data_root is not None else default_data_root()
-        self.objects_file = self.data_root / OBJECTS_FILE
+        """``data_root`` holds ``scannet/objects.jsonl.gz``; the objects file itself is accepted too."""
+        root = Path(data_root) if data_root is not None else default_data_root()
+        if root.is_file():
+            self.data_root, self.objects_file = root.parent.parent, root
+        else:
+            self.data_root, self.objects_file = root, root / OBJECTS_FILE
         if not self.objects_file.is_file():
             raise FileNotFoundError(
                 f"ScanNet objects file {str(self.objects_file)!r} not found; pass --data-root "

@@ -1,0 +1,145 @@
+"""ReferIt3D (Sr3D / Nr3D) referring expressions on ScanNet ground-truth boxes.
+
+Reads any ReferIt3D-format CSV (``scan_id``, ``target_id``, ``utterance``). The prediction
+sees only the utterance and the scene; ``reference_type`` and ``stimulus_id`` are read
+for the breakdown only (and by ``--oracle-parse``, an analysis of grounding alone).
+"""
+
+from __future__ import annotations
+
+import argparse
+import ast
+import csv
+import json
+import re
+from pathlib import Path
+from typing import Any
+
+from ovsg.evaluation.grounding_eval import GroundingItem, evaluate, format_report
+from ovsg.grounding.config import GroundingConfig
+from ovsg.query.graph import QueryEdge, QueryGraph, QueryNode
+
+#: Words that make a ReferIt3D utterance view-dependent (the ReferIt3D paper's list).
+VIEW_DEPENDENT_WORDS = {
+    "facing",
+    "looking",
+    "front",
+    "behind",
+    "back",
+    "right",
+    "left",
+    "leftmost",
+    "rightmost",
+    "across",
+}
+REQUIRED_COLUMNS = ("scan_id", "target_id", "utterance")
+#: Columns kept for analysis only (``--oracle-parse``), never shown to a parser.
+ANALYSIS_COLUMNS = ("reference_type", "instance_type", "anchors_types")
+METHODS = ("likelihood", "jaccard", "simpson", "semantic")
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--utterances", nargs="+", required=True, metavar="CSV", help="ReferIt3D-format CSV file(s)")
+    parser.add_argument("--scenes", default=None, help="data root with scannet/objects.jsonl.gz (or the file itself)")
+    parser.add_argument("--method", default="likelihood", choices=METHODS)
+    parser.add_argument("--parser", default="offline", help="query parser (offline, llm)")
+    parser.add_argument("--frame", default="anchor", choices=("world", "anchor"), help="frame of left/right/front/back")
+    parser.add_argument("--limit", type=int, default=None, help="evaluate only the first N utterances")
+    parser.add_argument(
+        "--oracle-parse",
+        action="store_true",
+        help="analysis only (Sr3D): build query graphs from the CSV's reference_type and anchor columns",
+    )
+    parser.add_argument("--json", action="store_true")
+
+
+def run(args: argparse.Namespace) -> int:
+    items = read_utterances([Path(p) for p in args.utterances], limit=args.limit)
+    build = oracle_graph if args.oracle_parse else parser_graph_builder(args.parser)
+    config = GroundingConfig(method=args.method, frame=args.frame)
+    report = evaluate(items, build, args.scenes, config)
+    report["parser"] = "oracle (analysis only)" if args.oracle_parse else args.parser
+    print(json.dumps(report, indent=2) if args.json else format_report("ReferIt3D", report))
+    return 0
+
+
+def read_utterances(paths: list[Path], limit: int | None = None) -> list[GroundingItem]:
+    """Utterances of ReferIt3D CSVs, tagged by reference type, difficulty and view dependence."""
+    items: list[GroundingItem] = []
+    for path in paths:
+        if not path.is_file():
+            raise FileNotFoundError(f"utterance file {str(path)!r} does not exist")
+        with path.open(newline="", encoding="utf-8") as f:
+            reader = csv.DictReader(f)
+            missing = [c for c in REQUIRED_COLUMNS if c not in (reader.fieldnames or [])]
+            if missing:
+                raise ValueError(f"{path}: not a ReferIt3D CSV, missing column(s) {', '.join(missing)}")
+            for line, row in enumerate(reader, start=2):
+                try:
+                    target = int(row["target_id"])
+                except ValueError:
+                    raise ValueError(f"{path}:{line}: target_id {row['target_id']!r} is not an integer") from None
+                analysis = {k: row[k] for k in ANALYSIS_COLUMNS if row.get(k)}
+                items.append(GroundingItem(row["scan_id"], target, row["utterance"], _tags(row), analysis))
+    return items[:limit] if limit is not None else items
+
+
+def _tags(row: dict[str, str]) -> dict[str, str]:
+    tags = {}
+    if row.get("reference_type"):
+        tags["reference_type"] = row["reference_type"]
+    parts = (row.get("stimulus_id") or "").split("-")
+    if len(parts) >= 5 and parts[2].isdigit():  # scene-class-N-target-distractors: N objects of the class
+        tags["difficulty"] = "easy" if int(parts[2]) <= 2 else "hard"
+    words = set(re.findall(r"[a-z]+", row["utterance"].lower()))
+    tags["view"] = "view-dependent" if words & VIEW_DEPENDENT_WORDS else "view-independent"
+    return tags
+
+
+def parser_graph_builder(name: str) -> Any:
+    """Parse each utterance with the named parser, consulting the scene's vocabulary."""
+    from ovsg.parsing.base import create_parser
+    from ovsg.parsing.vocabulary import SceneVocabulary
+
+    parser = create_parser(name)
+    vocabularies: dict[str, SceneVocabulary] = {}
+
+    def build(item: GroundingItem, graph: Any) -> QueryGraph:
+        if graph.name not in vocabularies:
+            vocabularies[graph.name] = SceneVocabulary.from_graph(graph)
+        return parser.parse(item.utterance, vocabularies[graph.name])
+
+    return build
+
+
+_ORACLE_PHRASES = {
+    "left": "left of",
+    "right": "right of",
+    "front": "in front of",
+    "back": "behind",
+    "above": "above",
+    "below": "under",
+}
+
+
+def oracle_graph(item: GroundingItem, graph: Any) -> QueryGraph:
+    """Analysis only: the query graph Sr3D's generator meant, from its reference type and anchors."""
+    info = item.analysis
+    if not {"reference_type", "instance_type", "anchors_types"} <= set(info):
+        raise ValueError("--oracle-parse needs Sr3D's reference_type, instance_type and anchors_types columns")
+    target = QueryNode(info["instance_type"])
+    anchors = [QueryNode(a) for a in ast.literal_eval(info["anchors_types"])]
+    kind = info["reference_type"]
+    if kind in ("closest", "farthest"):
+        edge = QueryEdge(target, "closest to" if kind == "closest" else "farthest from", anchors[0], "superlative")
+    elif kind == "between":
+        edge = QueryEdge(target, "between", anchors[0], "spatial", anchors[1])
+    elif kind == "supporting":
+        edge = QueryEdge(anchors[0], "on", target)
+    elif kind == "supported-by":
+        edge = QueryEdge(target, "on", anchors[0])
+    elif kind in _ORACLE_PHRASES:
+        edge = QueryEdge(target, _ORACLE_PHRASES[kind], anchors[0])
+    else:
+        raise ValueError(f"unknown Sr3D reference type {kind!r}")
+    return QueryGraph(target, (edge,))
