@@ -20,7 +20,10 @@ log = logging.getLogger("ovsg")
 
 METHODS = ("likelihood", "jaccard", "simpson", "semantic")
 #: ``ovsg eval NAME``: each module has ``add_arguments(parser)`` and ``run(args) -> int`` and imports lazily.
-EVAL_COMMANDS: dict[str, str] = {"referit3d": "ovsg.evaluation.referit3d"}
+EVAL_COMMANDS: dict[str, str] = {
+    "referit3d": "ovsg.evaluation.referit3d",
+    "scanrefer": "ovsg.evaluation.scanrefer",
+}
 
 
 def _add_scene_args(p: argparse.ArgumentParser) -> None:

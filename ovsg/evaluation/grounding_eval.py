@@ -6,6 +6,7 @@ prediction sees only the scene and the utterance text.
 
 from __future__ import annotations
 
+import argparse
 import logging
 import time
 from collections import defaultdict
@@ -21,6 +22,34 @@ from ovsg.query.graph import QueryGraph
 from ovsg.scenes.scannet import ScanNetScenes
 
 log = logging.getLogger(__name__)
+
+METHODS = ("likelihood", "jaccard", "simpson", "semantic")
+
+
+def add_common_arguments(parser: argparse.ArgumentParser, default_frame: str) -> None:
+    """Options every referring-expression benchmark takes."""
+    parser.add_argument("--scenes", default=None, help="data root with scannet/objects.jsonl.gz (or the file itself)")
+    parser.add_argument("--method", default="likelihood", choices=METHODS)
+    parser.add_argument("--parser", default="offline", help="query parser (offline, llm)")
+    parser.add_argument("--frame", default=default_frame, choices=("world", "anchor"), help="frame of left/right/front")
+    parser.add_argument("--limit", type=int, default=None, help="evaluate only the first N utterances")
+    parser.add_argument("--json", action="store_true")
+
+
+def parser_graph_builder(name: str) -> GraphBuilder:
+    """Parse each utterance with the named parser, consulting the scene's vocabulary."""
+    from ovsg.parsing.base import create_parser
+    from ovsg.parsing.vocabulary import SceneVocabulary
+
+    parser = create_parser(name)
+    vocabularies: dict[str, SceneVocabulary] = {}
+
+    def build(item: GroundingItem, graph: Any) -> QueryGraph:
+        if graph.name not in vocabularies:
+            vocabularies[graph.name] = SceneVocabulary.from_graph(graph)
+        return parser.parse(item.utterance, vocabularies[graph.name])
+
+    return build
 
 
 @dataclass(frozen=True)

@@ -15,7 +15,13 @@ import re
 from pathlib import Path
 from typing import Any
 
-from ovsg.evaluation.grounding_eval import GroundingItem, evaluate, format_report
+from ovsg.evaluation.grounding_eval import (
+    GroundingItem,
+    add_common_arguments,
+    evaluate,
+    format_report,
+    parser_graph_builder,
+)
 from ovsg.grounding.config import GroundingConfig
 from ovsg.query.graph import QueryEdge, QueryGraph, QueryNode
 
@@ -35,22 +41,16 @@ VIEW_DEPENDENT_WORDS = {
 REQUIRED_COLUMNS = ("scan_id", "target_id", "utterance")
 #: Columns kept for analysis only (``--oracle-parse``), never shown to a parser.
 ANALYSIS_COLUMNS = ("reference_type", "instance_type", "anchors_types")
-METHODS = ("likelihood", "jaccard", "simpson", "semantic")
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--utterances", nargs="+", required=True, metavar="CSV", help="ReferIt3D-format CSV file(s)")
-    parser.add_argument("--scenes", default=None, help="data root with scannet/objects.jsonl.gz (or the file itself)")
-    parser.add_argument("--method", default="likelihood", choices=METHODS)
-    parser.add_argument("--parser", default="offline", help="query parser (offline, llm)")
-    parser.add_argument("--frame", default="anchor", choices=("world", "anchor"), help="frame of left/right/front/back")
-    parser.add_argument("--limit", type=int, default=None, help="evaluate only the first N utterances")
+    add_common_arguments(parser, default_frame="anchor")  # Sr3D's allocentric relations are in the anchor's frame
     parser.add_argument(
         "--oracle-parse",
         action="store_true",
         help="analysis only (Sr3D): build query graphs from the CSV's reference_type and anchor columns",
     )
-    parser.add_argument("--json", action="store_true")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -94,22 +94,6 @@ def _tags(row: dict[str, str]) -> dict[str, str]:
     words = set(re.findall(r"[a-z]+", row["utterance"].lower()))
     tags["view"] = "view-dependent" if words & VIEW_DEPENDENT_WORDS else "view-independent"
     return tags
-
-
-def parser_graph_builder(name: str) -> Any:
-    """Parse each utterance with the named parser, consulting the scene's vocabulary."""
-    from ovsg.parsing.base import create_parser
-    from ovsg.parsing.vocabulary import SceneVocabulary
-
-    parser = create_parser(name)
-    vocabularies: dict[str, SceneVocabulary] = {}
-
-    def build(item: GroundingItem, graph: Any) -> QueryGraph:
-        if graph.name not in vocabularies:
-            vocabularies[graph.name] = SceneVocabulary.from_graph(graph)
-        return parser.parse(item.utterance, vocabularies[graph.name])
-
-    return build
 
 
 _ORACLE_PHRASES = {
