@@ -6,6 +6,7 @@ distances are ``1 - dot`` between vectors of the same encoder (METHOD.md).
 
 from __future__ import annotations
 
+import inspect
 import logging
 from abc import ABC, abstractmethod
 from collections.abc import Sequence
@@ -51,6 +52,9 @@ class TextEncoder(ABC):
         """
         if isinstance(texts, str):
             raise TypeError("encode() takes a sequence of strings, not one string")
+        bad = [t for t in texts if not isinstance(t, str)]
+        if bad:
+            raise ValueError(f"{self.encoder_id}: can only encode strings, got {bad[0]!r}")
         missing = sorted({t for t in texts if t not in self._cache})
         if missing:
             empty = [t for t in missing if not t.strip()]
@@ -79,7 +83,7 @@ def unit_rows(x: np.ndarray) -> np.ndarray:
     return np.divide(x, norms, out=np.zeros_like(x), where=norms > 0)
 
 
-_INSTANCES: dict[tuple[str, tuple[tuple[str, str], ...]], TextEncoder] = {}
+_INSTANCES: dict[tuple[type[TextEncoder], tuple[tuple[str, object], ...]], TextEncoder] = {}
 
 
 def create_encoder(name: str, **options: str) -> TextEncoder:
@@ -89,7 +93,12 @@ def create_encoder(name: str, **options: str) -> TextEncoder:
     its loaded weights are shared by every graph and query in the process.
     """
     cls = ENCODERS.get(name)
-    key = (cls.__name__, tuple(sorted(options.items())))
+    try:
+        bound = inspect.signature(cls).bind(**options)
+    except TypeError as err:
+        raise ValueError(f"encoder {name!r} does not take options {sorted(options)}: {err}") from None
+    bound.apply_defaults()  # so that an option given at its default shares the instance
+    key = (cls, tuple(sorted(bound.arguments.items())))
     if key not in _INSTANCES:
         log.info("loading encoder %s %s", name, options or "")
         _INSTANCES[key] = cls(**options)
