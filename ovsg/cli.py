@@ -14,6 +14,7 @@ import sys
 from collections.abc import Sequence
 from typing import Any
 
+from ovsg import __version__
 from ovsg.grounding.config import GroundingConfig
 
 log = logging.getLogger("ovsg")
@@ -37,10 +38,12 @@ def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="ovsg", description="Context-aware entity grounding with open-vocabulary 3D scene graphs."
     )
-    parser.add_argument("-v", "--verbose", action="store_true", help="log progress and warnings")
+    parser.add_argument("--version", action="version", version=f"ovsg {__version__}")
+    common = argparse.ArgumentParser(add_help=False)
+    common.add_argument("-v", "--verbose", action="store_true", help="log progress (warnings are always shown)")
     sub = parser.add_subparsers(dest="command", required=True)
 
-    ground = sub.add_parser("ground", help="find the entity a query refers to")
+    ground = sub.add_parser("ground", parents=[common], help="find the entity a query refers to")
     _add_scene_args(ground)
     ground.add_argument(
         "query", metavar="QUERY", help="the query in the DSL ('target @ cup; cup -- on -- table'; ';' separates lines)"
@@ -58,14 +61,16 @@ def build_parser() -> argparse.ArgumentParser:
     ground.add_argument("--top-k", type=int, default=5)
     ground.add_argument("--json", action="store_true", help="print JSON")
 
-    demo = sub.add_parser("demo", help="ground the example queries on the bundled demo scene, baseline vs OVSG-L")
+    demo = sub.add_parser(
+        "demo", parents=[common], help="ground the example queries on the bundled demo scene, baseline vs OVSG-L"
+    )
     demo.add_argument("--method", default="likelihood", choices=METHODS, help="method compared with the baseline")
 
-    show = sub.add_parser("show", help="summarise a scene")
+    show = sub.add_parser("show", parents=[common], help="summarise a scene")
     _add_scene_args(show)
     show.add_argument("--json", action="store_true")
 
-    bench = sub.add_parser("bench", help="measure graph build and match latency")
+    bench = sub.add_parser("bench", parents=[common], help="measure graph build and match latency")
     bench.add_argument(
         "--sizes", type=int, nargs="+", default=[100, 1000, 10000], help="synthetic scene sizes (objects)"
     )
@@ -74,20 +79,19 @@ def build_parser() -> argparse.ArgumentParser:
     bench.add_argument("--data-root", default=None, help="for the ScanNet scene row (skipped when the data is absent)")
     bench.add_argument("--json", action="store_true")
 
-    evaluate = sub.add_parser("eval", help="evaluate on a benchmark")
+    evaluate = sub.add_parser("eval", parents=[common], help="evaluate on a benchmark")
     eval_sub = evaluate.add_subparsers(dest="benchmark", required=True)
     for name, module_name in EVAL_COMMANDS.items():
         module = importlib.import_module(module_name)
-        module.add_arguments(eval_sub.add_parser(name, help=module.__doc__.strip().splitlines()[0]))
+        module.add_arguments(eval_sub.add_parser(name, parents=[common], help=module.__doc__.strip().splitlines()[0]))
     return parser
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     logging.basicConfig(
-        level=logging.INFO if args.verbose else logging.WARNING, format="%(levelname)s %(name)s: %(message)s"
+        level=logging.INFO if args.verbose else logging.WARNING, format="ovsg: %(levelname)s: %(message)s"
     )
-    _quiet_model_loading()
     try:
         if args.command == "ground":
             return _ground(args)
@@ -110,20 +114,21 @@ def _ground(args: argparse.Namespace) -> int:
     import ovsg
 
     config = GroundingConfig(method=args.method, spatial_scorer=args.spatial_scorer, frame=args.frame, top_k=args.top_k)
-    query = ovsg.parse_dsl(args.query)
-    graph = ovsg.load_scene(args.scene, data_root=args.data_root)
-    results = ovsg.Grounder(graph, config).ground(query)
+    spatial = ovsg.SPATIAL_SCORERS.get(config.spatial_scorer)()  # fail on a bad name before loading encoders
+    query = ovsg.parse_dsl(args.query).star()
+    spec = ovsg.load_scene_spec(args.scene, data_root=args.data_root)
+    results = ovsg.Grounder(spec.build(ovsg.EncoderSet.from_config()), config, spatial).ground(query)
     if args.json:
         doc = {
             "query": args.query,
-            "graph": ovsg.format_dsl(query.star()),
+            "graph": ovsg.format_dsl(query),
             "method": args.method,
             "results": [r.to_dict() for r in results],
         }
         print(json.dumps(doc, indent=2))
         return 0
-    print("query graph:\n  " + ovsg.format_dsl(query.star()).replace("\n", "\n  "))
-    print(f"method: {args.method}   scene: {graph.name}")
+    print("query graph:\n  " + ovsg.format_dsl(query).replace("\n", "\n  "))
+    print(f"method: {args.method}   scene: {spec.name}")
     for rank, r in enumerate(results, start=1):
         print(
             f"{rank}. {r.node.text} (id {r.node.id})  score {r.score:.4f}  "
@@ -173,7 +178,7 @@ def _demo(args: argparse.Namespace) -> int:
 def _show(args: argparse.Namespace) -> int:
     import ovsg
 
-    summary = ovsg.load_scene(args.scene, data_root=args.data_root).summary()
+    summary = ovsg.load_scene_spec(args.scene, data_root=args.data_root).summary()
     if args.json:
         print(json.dumps(summary, indent=2))
         return 0
@@ -207,15 +212,6 @@ def _bench(args: argparse.Namespace) -> int:
             f"{row['scene']:<28}{row['objects']:>8}{row['build_ms']:>10.1f}{row['p50_ms']:>14.2f}{row['p95_ms']:>14.2f}"
         )
     return 0
-
-
-def _quiet_model_loading() -> None:
-    """The CLI's output is its results: hide transformers' weight-loading progress bar."""
-    try:
-        from transformers.utils import logging as hf_logging
-    except ImportError:
-        return
-    hf_logging.disable_progress_bar()
 
 
 def _fmt(v: Any) -> str:

@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import logging
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 
 import numpy as np
@@ -41,7 +43,8 @@ class SentenceEncoder(TextEncoder):
             )
         self.encoder_id = _PACKAGED_ID if path == packaged else f"sentence-transformers:{path.name}"
         # local_files_only: never fall back to the hub, which is unreachable here.
-        self._model = SentenceTransformer(str(path), device="cpu", local_files_only=True)
+        with _no_weight_loading_bar():
+            self._model = SentenceTransformer(str(path), device="cpu", local_files_only=True)
         self.dim = int(self._model.get_embedding_dimension())
         log.info("loaded %s (dim %d) from %s", self.encoder_id, self.dim, path)
 
@@ -55,3 +58,17 @@ class SentenceEncoder(TextEncoder):
             convert_to_numpy=True,
         )
         return np.asarray(vectors, dtype=np.float32)
+
+
+@contextmanager
+def _no_weight_loading_bar() -> Iterator[None]:
+    """transformers draws a progress bar while loading weights; a library should not print that."""
+    from transformers.utils import logging as hf_logging
+
+    was_enabled = hf_logging.is_progress_bar_enabled()
+    hf_logging.disable_progress_bar()
+    try:
+        yield
+    finally:
+        if was_enabled:
+            hf_logging.enable_progress_bar()

@@ -171,21 +171,9 @@ class SceneGraph:
             return np.zeros((0, self.encoders.for_node_type(name).dim), dtype=np.float32)
         return self._features[name]
 
-    def summary(self) -> dict[str, object]:
-        """Counts by type and label, regions, agents and relations, for ``ovsg show``."""
-        by_type: dict[str, Counter[str]] = {}
-        for n in self.nodes:
-            by_type.setdefault(node_type(n.type).name, Counter())[n.text] += 1
-        return {
-            "name": self.name,
-            "nodes": len(self.nodes),
-            "by_type": {t: dict(c.most_common()) for t, c in sorted(by_type.items())},
-            "relations": [
-                f"{self.nodes[s].text} --{text} [{t}]--> {self.nodes[o].text} ({self.nodes[o].id})"
-                for t, table in self.relations.items()
-                for s, o, text in zip(table.subject, table.object, table.texts)
-            ],
-        }
+    def __repr__(self) -> str:
+        counts = ", ".join(f"{len(self._of_type[t])} {t}" for t in self.types)
+        return f"SceneGraph({self.name!r}: {counts}; {sum(len(t.texts) for t in self.relations.values())} relations)"
 
 
 def _group(values: np.ndarray) -> dict[int, np.ndarray]:

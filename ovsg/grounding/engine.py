@@ -32,6 +32,8 @@ from ovsg.spatial.superlatives import goodness, read_superlative
 
 log = logging.getLogger(__name__)
 
+#: A target name farther than this (1 - cosine) from every scene node is reported as unmatched.
+WEAK_MATCH_DISTANCE = 0.5
 #: "between": nearest anchors of each name paired per candidate (BETWEEN_K**2 triples at most).
 BETWEEN_K = 8
 #: "between" holds when more than this share of the target's footprint lies between the anchors ...
@@ -109,6 +111,16 @@ class Grounder:
             raise GroundingError(
                 f"scene {self.graph.name!r} has no {query.target.type} nodes, so the target "
                 f"{query.target.name!r} cannot be grounded (it has: {', '.join(self.graph.types)})"
+            )
+        if dist.min() > WEAK_MATCH_DISTANCE:
+            best = self.graph.nodes[nodes[int(dist.argmin())]]
+            log.warning(
+                "no %s in scene %r resembles %r (closest: %r at distance %.2f); the results are guesses",
+                query.target.type,
+                self.graph.name,
+                query.target.name,
+                best.text,
+                float(dist.min()),
             )
         keep = np.flatnonzero(dist <= dist.min() + self.config.candidate_margin)
         keep = keep[np.argsort(dist[keep], kind="stable")[: self.config.max_candidates]]
@@ -259,7 +271,7 @@ class Grounder:
         explanation: dict[str, Any] = {
             "target": {
                 "query": f"{query.target.name} {{{query.target.type}}}",
-                "node_distance": round(target_dist, 4),
+                "node_distance": _rounded(target_dist),
                 "node_likelihood": round(float(np.exp(-target_dist / cfg.sigma_v)), 4),
             },
             "edges": [],
@@ -275,8 +287,8 @@ class Grounder:
                 entry.update(
                     matched=_node_ref(self.graph.nodes[matched[0]]),
                     relation=self._relation_label(edge, p),
-                    node_distance=round(nd, 4),
-                    edge_distance=round(ed, 4),
+                    node_distance=_rounded(nd),
+                    edge_distance=_rounded(ed),
                     node_likelihood=round(float(np.exp(-nd / cfg.sigma_v)), 4),
                     edge_likelihood=round(float(np.exp(-ed / cfg.sigma_e)), 4),
                 )
@@ -289,6 +301,11 @@ class Grounder:
         if edge.kind == "stated":
             return self.graph.relations[edge.neighbour.edge.type].texts[int(edge.relation[p])]
         return {"pose": "pose pair", "between": "position between the two", "rank": "rank among candidates"}[edge.kind]
+
+
+def _rounded(x: float) -> float:
+    """Four decimals, and never a negative zero (1 - dot of identical unit vectors can be -1e-8)."""
+    return round(x, 4) + 0.0
 
 
 def _node_ref(node: Node) -> dict[str, Any]:

@@ -19,7 +19,7 @@ import re
 
 from ovsg.query.graph import QueryEdge, QueryGraph, QueryNode
 
-_NODE = r"\s*(?P<{0}>[^{{}}\[\]@;#&]+?)\s*(?:\{{\s*(?P<{0}_type>[^{{}}]+?)\s*\}})?\s*"
+_NODE = r"\s*(?P<{0}>(?:(?!--)[^{{}}\[\]@;#&])+?)\s*(?:\{{\s*(?P<{0}_type>[^{{}}]+?)\s*\}})?\s*"
 _TARGET_RE = re.compile(r"^\s*target\s*@" + _NODE.format("node") + "$", re.IGNORECASE)
 _RELATION = r"--\s*(?P<phrase>(?:(?!--)[^\[\]{}&])+?)\s*(?:\[\s*(?P<rtype>[^\[\]]+?)\s*\])?\s*"
 _EDGE_RE = re.compile(

@@ -107,7 +107,7 @@ class QueryGraph:
         kept = tuple(e for e in self.edges if id(e) in touching)
         for edge in self.edges:
             if id(edge) not in touching:
-                log.info(
+                log.warning(
                     "query edge '%s -- %s -- %s' does not touch the target %r; matching uses its star",
                     edge.subject.name,
                     edge.phrase,

@@ -7,10 +7,12 @@ benchmark load thousands of scenes cheaply and encode only the ones it uses.
 
 from __future__ import annotations
 
+from collections import Counter
 from dataclasses import dataclass
 
 from ovsg.encoders.encoder_set import EncoderSet
 from ovsg.graph.scene_graph import Node, Relation, SceneGraph
+from ovsg.graph.types import node_type
 
 
 @dataclass(frozen=True)
@@ -21,3 +23,19 @@ class SceneSpec:
 
     def build(self, encoders: EncoderSet) -> SceneGraph:
         return SceneGraph(self.nodes, self.relations, encoders, name=self.name)
+
+    def summary(self) -> dict[str, object]:
+        """Counts by type and label and the stated relations, for ``ovsg show`` (needs no encoder)."""
+        by_type: dict[str, Counter[str]] = {}
+        for n in self.nodes:
+            by_type.setdefault(node_type(n.type).name, Counter())[n.text] += 1
+        nodes = {n.key: n for n in self.nodes}
+        return {
+            "name": self.name,
+            "nodes": len(self.nodes),
+            "by_type": {t: dict(c.most_common()) for t, c in sorted(by_type.items())},
+            "relations": [
+                f"{nodes[r.subject].text} --{r.predicate} [{r.type}]--> {nodes[r.object].text} ({nodes[r.object].id})"
+                for r in self.relations
+            ],
+        }

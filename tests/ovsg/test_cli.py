@@ -84,3 +84,14 @@ def test_importing_ovsg_does_not_pull_training_stack():
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout.strip()
     assert out == ""
+
+
+def test_show_needs_no_encoders():
+    code = "import sys; from ovsg.cli import main; main(['show', 'demo']); print('torch' in sys.modules)"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert out.strip().endswith("False")
+
+
+def test_trailing_separator_in_a_relation_is_an_error():
+    proc = _run("ground", "demo", "target @ cup; cup -- right of -- espresso machine --")
+    assert proc.returncode == 2 and "line 2: expected" in proc.stderr

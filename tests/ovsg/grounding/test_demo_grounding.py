@@ -93,3 +93,18 @@ def _without_regions(graph):
 
     nodes = [n for n in graph.nodes if n.type != "region"]
     return SceneGraph(nodes, [], graph.encoders, name="no regions")
+
+
+def test_unmatched_target_name_is_reported(demo_graph, caplog):
+    with caplog.at_level("WARNING", logger="ovsg.grounding.engine"):
+        Grounder(demo_graph).ground("target @ xyzzyqq")
+    assert "resembles 'xyzzyqq'" in caplog.text and "guesses" in caplog.text
+
+
+def test_superlatives_and_between_on_the_demo(demo_graph):
+    grounder = Grounder(demo_graph)
+    assert grounder.ground("target @ cup; cup -- closest to [superlative] -- sofa")[0].node.id == 8
+    assert grounder.ground("target @ cup; cup -- highest [superlative]")[0].node.id == 6
+    best = grounder.ground("target @ cup; cup -- between -- espresso machine & coffee kettle")[0]
+    assert best.node.id == 3
+    assert best.explanation["edges"][0]["matched2"]["id"] == 15
