@@ -15,6 +15,7 @@ from ovsg.graph.scene_graph import Node, Relation, SceneGraph
 from ovsg.graph.types import register_node_type, register_relation_type
 from ovsg.grounding.config import GroundingConfig
 from ovsg.grounding.engine import Grounder, GroundingError, GroundingResult
+from ovsg.parsing import SceneVocabulary, create_parser, parse_query
 from ovsg.query.dsl import DSLError, format_dsl, parse_dsl
 from ovsg.query.graph import QueryEdge, QueryGraph, QueryNode
 from ovsg.scenes import SceneFileError, SceneSpec, load_scene_spec
@@ -42,13 +43,16 @@ __all__ = [
     "SceneFileError",
     "SceneGraph",
     "SceneSpec",
+    "SceneVocabulary",
     "SpatialScorer",
     "TextEncoder",
     "create_encoder",
+    "create_parser",
     "format_dsl",
     "load_scene",
     "load_scene_spec",
     "parse_dsl",
+    "parse_query",
     "register_node_type",
     "register_relation_type",
 ]

@@ -16,14 +16,17 @@ from typing import Any
 
 from ovsg import __version__
 from ovsg.grounding.config import GroundingConfig
+from ovsg.parsing import SceneVocabulary, parse_query
 
 log = logging.getLogger("ovsg")
 
 METHODS = ("likelihood", "jaccard", "simpson", "semantic")
+PARSERS = ("offline", "llm")
 #: ``ovsg eval NAME``: each module has ``add_arguments(parser)`` and ``run(args) -> int`` and imports lazily.
 EVAL_COMMANDS: dict[str, str] = {
     "referit3d": "ovsg.evaluation.referit3d",
     "scanrefer": "ovsg.evaluation.scanrefer",
+    "parse": "ovsg.evaluation.parse_eval",
 }
 
 
@@ -46,13 +49,12 @@ def build_parser() -> argparse.ArgumentParser:
     ground = sub.add_parser("ground", parents=[common], help="find the entity a query refers to")
     _add_scene_args(ground)
     ground.add_argument(
-        "query", metavar="QUERY", help="the query in the DSL ('target @ cup; cup -- on -- table'; ';' separates lines)"
+        "query",
+        metavar="QUERY",
+        help="the query in English ('the cup on the table') or the DSL ('target @ cup; cup -- on -- table')",
     )
-    ground.add_argument(
-        "--dsl",
-        action="store_true",
-        help="the query is DSL text (the only form until a natural-language parser is installed)",
-    )
+    ground.add_argument("--dsl", action="store_true", help="read the query as DSL (default: when it has 'target @')")
+    ground.add_argument("--parser", default="offline", choices=PARSERS, help="English query parser")
     ground.add_argument("--method", default="likelihood", choices=METHODS)
     ground.add_argument("--spatial-scorer", default="rules", help="spatial relation scorer (default: rules)")
     ground.add_argument(
@@ -65,6 +67,13 @@ def build_parser() -> argparse.ArgumentParser:
         "demo", parents=[common], help="ground the example queries on the bundled demo scene, baseline vs OVSG-L"
     )
     demo.add_argument("--method", default="likelihood", choices=METHODS, help="method compared with the baseline")
+
+    parse = sub.add_parser("parse", parents=[common], help="print the query graph (DSL) of an English query")
+    parse.add_argument("query", metavar="QUERY", help="the query in English, e.g. 'the chair closest to the door'")
+    parse.add_argument("--parser", default="offline", choices=PARSERS, help="query parser")
+    parse.add_argument("--scene", default=None, help="take agent and region names from this scene")
+    parse.add_argument("--data-root", default=None, help="folder holding scannet/ (for --scene scannet:<id>)")
+    parse.add_argument("--json", action="store_true")
 
     show = sub.add_parser("show", parents=[common], help="summarise a scene")
     _add_scene_args(show)
@@ -97,6 +106,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             return _ground(args)
         if args.command == "demo":
             return _demo(args)
+        if args.command == "parse":
+            return _parse(args)
         if args.command == "show":
             return _show(args)
         if args.command == "eval":
@@ -115,8 +126,9 @@ def _ground(args: argparse.Namespace) -> int:
 
     config = GroundingConfig(method=args.method, spatial_scorer=args.spatial_scorer, frame=args.frame, top_k=args.top_k)
     spatial = ovsg.SPATIAL_SCORERS.get(config.spatial_scorer)()  # fail on a bad name before loading encoders
-    query = ovsg.parse_dsl(args.query).star()
     spec = ovsg.load_scene_spec(args.scene, data_root=args.data_root)
+    vocabulary = SceneVocabulary.from_spec(spec)
+    query = parse_query(args.query, args.parser, vocabulary, dsl=True if args.dsl else None).star()
     results = ovsg.Grounder(spec.build(ovsg.EncoderSet.from_config()), config, spatial).ground(query)
     if args.json:
         doc = {
@@ -155,15 +167,17 @@ def _demo(args: argparse.Namespace) -> int:
     from ovsg.scenes import DEMO_QUERIES
 
     graph = ovsg.load_scene("demo")
+    vocabulary = SceneVocabulary.from_graph(graph)
     baseline = ovsg.Grounder(graph, GroundingConfig(method="semantic"))
     method = ovsg.Grounder(graph, GroundingConfig(method=args.method))
     print(f"scene: {graph.name} ({len(graph)} nodes); `ovsg show demo` lists them")
     for line in DEMO_QUERIES.read_text().splitlines():
         if not line.strip() or line.startswith("#"):
             continue
-        ranked, best = baseline.ground(line, top_k=len(graph)), method.ground(line, top_k=1)[0]
+        query = parse_query(line, "offline", vocabulary)
+        ranked, best = baseline.ground(query, top_k=len(graph)), method.ground(query, top_k=1)[0]
         tied = sum(1 for r in ranked if abs(r.score - ranked[0].score) < 1e-9)
-        print(f"\n{line}")
+        print(f"\n{line!r}\n  query graph: " + ovsg.format_dsl(query).replace("\n", "; "))
         print(f"  semantic baseline: {tied} objects tie at score {ranked[0].score:.3f} (no context used)")
         print(f"  {args.method:<17}: {best.node.text} (id {best.node.id}), score {best.score:.3f}")
         for e in best.explanation["edges"]:
@@ -172,6 +186,20 @@ def _demo(args: argparse.Namespace) -> int:
                 f"     {e['query']}  ->  "
                 + ("no match" if m is None else f"{m['label']} (id {m['id']}) via {e['relation']}")
             )
+    return 0
+
+
+def _parse(args: argparse.Namespace) -> int:
+    import ovsg
+
+    vocabulary = None
+    if args.scene is not None:
+        vocabulary = SceneVocabulary.from_spec(ovsg.load_scene_spec(args.scene, data_root=args.data_root))
+    graph = parse_query(args.query, args.parser, vocabulary, dsl=False)
+    if args.json:
+        print(json.dumps({"query": args.query, "parser": args.parser, "graph": ovsg.format_dsl(graph)}, indent=2))
+    else:
+        print(ovsg.format_dsl(graph))
     return 0
 
 

@@ -17,6 +17,7 @@ import numpy as np
 from ovsg.encoders.base import unit_rows
 from ovsg.encoders.encoder_set import EncoderSet
 from ovsg.graph.box import box_problem, centers
+from ovsg.graph.predicates import canonical_predicate
 from ovsg.graph.types import node_type, relation_type
 
 log = logging.getLogger(__name__)
@@ -145,10 +146,11 @@ class SceneGraph:
         tables = {}
         for type_name, rels in by_type.items():
             texts = [r.predicate for r in rels]
+            canonical = [canonical_predicate(t) for t in texts]
             table = RelationTable(
                 subject=np.array([self.index[r.subject] for r in rels], dtype=np.int64),
                 object=np.array([self.index[r.object] for r in rels], dtype=np.int64),
-                features=unit_rows(self.encoders.for_relation_type(type_name).encode(texts)),
+                features=unit_rows(self.encoders.for_relation_type(type_name).encode(canonical)),
                 texts=texts,
             )
             table.by_subject = _group(table.subject)

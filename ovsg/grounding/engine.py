@@ -18,6 +18,7 @@ import numpy as np
 from scipy.spatial import cKDTree
 from scipy.special import expit
 
+from ovsg.graph.predicates import canonical_predicate
 from ovsg.graph.scene_graph import Node, SceneGraph
 from ovsg.graph.types import relation_type
 from ovsg.grounding.config import GroundingConfig
@@ -258,7 +259,8 @@ class Grounder:
         node_dist_of = np.full(len(self.graph), np.inf)
         node_dist_of[pool] = pool_dist
         rows = rows[np.isfinite(node_dist_of[other_end[rows]])]  # the other end must be of the query node's type
-        q = self.graph.encoders.for_relation_type(neighbour.edge.type).encode_one(neighbour.edge.phrase)
+        encoder = self.graph.encoders.for_relation_type(neighbour.edge.type)
+        q = encoder.encode_one(canonical_predicate(neighbour.edge.phrase))
         edge_dist = 1.0 - table.features[rows] @ q
         other = other_end[rows]
         return EdgePairs(neighbour, "stated", position[own_end[rows]], other, node_dist_of[other], edge_dist, rows)

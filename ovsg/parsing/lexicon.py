@@ -10,6 +10,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from ovsg.graph.predicates import BASE_FORMS
+
 # ----------------------------------------------------------------------------- patterns
 #: A pattern is written as space-separated slots; a slot lists alternatives with ``|`` and
 #: is optional when it ends in ``?``: ``"to|on|at the? left of"``.
@@ -97,7 +99,8 @@ SPATIAL: tuple[SpatialEntry, ...] = (
     _sp("at|on|in the bottom of", "under"),
     _sp("at|on|in the bottom", alone="lowest"),
     _sp("supported|held by", "on"),
-    _sp("resting|leaning on|against", "on"),
+    _sp("resting on", "on"),
+    _sp("leaning on|against", "next to"),
     # containment
     _sp("in|at the corner of", "in the corner of"),
     _sp("inside of?"),
@@ -111,6 +114,7 @@ SPATIAL: tuple[SpatialEntry, ...] = (
     _sp("beside|besides|alongside|by|around"),
     _sp("adjacent to"),
     _sp("at|by the side of", "beside"),
+    _sp("at|by the head|foot of", "near"),
     _sp("against", "next to"),
     # inverse forms: the anchor is the subject
     _sp("supporting|supports|support|holding|holds|hold|carrying|carries|bearing|bears", "on", inverse=True),
@@ -169,7 +173,7 @@ BETWEEN = tuple(
     )
 )
 #: Of the ``BETWEEN`` forms, those that mean "between" only before two anchors ("in the middle of X and Y").
-BETWEEN_NEEDS_TWO = {1}
+BETWEEN_NEEDS_TWO = {1, 3}
 
 # ----------------------------------------------------------------------------- superlatives
 #: Superlative and comparative words, as the DSL writes them.
@@ -212,12 +216,12 @@ ANCHORED_SUPERLATIVES = {"closest": "to", "nearest": "to", "farthest": "from", "
 SUPERLATIVE_PHRASES = tuple(
     (compile_pattern(p), word)
     for p, word in (
-        ("the? closest|closer|nearest|nearer to", None),
+        ("the? closest|closer|nearest|nearer to?", None),
         ("the? farthest|farther|furthest|further away? from", None),
         ("the? far away? from", "farthest"),
         ("the? most distant from", "farthest"),
-        ("the? left - ? most", "leftmost"),
-        ("the? right - ? most", "rightmost"),
+        ("the? left most", "leftmost"),
+        ("the? right most", "rightmost"),
         ("the? farthest|furthest to the left", "leftmost"),
         ("the? farthest|furthest to the right", "rightmost"),
     )
@@ -274,17 +278,21 @@ ABSTRACT_PASSIVE = tuple(
 #: Adjectives inside a possessed noun phrase that name the relation: "Mary's favourite cup".
 POSSESSIVE_ADJECTIVES = {"favourite": "like", "favorite": "like", "fave": "like", "preferred": "prefer"}
 #: Inflected abstract verbs -> base form (the evaluation compares the base form).
-_INFLECTIONS = {
-    "like": "likes liked liking",
-    "love": "loves loved loving",
-    "dislike": "dislikes disliked disliking",
-    "hate": "hates hated hating",
-    "own": "owns owned owning",
-    "prefer": "prefers preferred preferring",
-    "use": "uses used using",
-    "neutral": "",
+ABSTRACT_FORMS = BASE_FORMS
+#: Inflected forms of the abstract verbs, read as verbs whatever the tagger says ("Luffy dislikes").
+ABSTRACT_VERB_FORMS = {
+    form: base
+    for base, forms in {
+        "like": "likes liked enjoys enjoyed",
+        "love": "loves loved adores adored",
+        "dislike": "dislikes disliked",
+        "hate": "hates hated detests detested loathes loathed despises despised",
+        "own": "owns owned possesses possessed has had",
+        "prefer": "prefers preferred",
+        "use": "uses used",
+    }.items()
+    for form in forms.split()
 }
-ABSTRACT_FORMS = {form: base for base, forms in _INFLECTIONS.items() for form in [base, *forms.split()]}
 
 # ----------------------------------------------------------------------------- nouns and names
 #: Rooms and other places that are regions unless the scene says otherwise.
@@ -542,6 +550,8 @@ LEADING_FILLERS = tuple(
         "what|how about",
         "which of|among",
         "which|what one? is|are",
+        "which|what",
+        "is|are|was|were|does|do|did",
         "it|this|that is|'s",
         "you will|'ll|should see|find",
         "look|search|go|going for|at|to",
@@ -610,6 +620,21 @@ GLUE = frozenset(
         "hangs",
         "hung",
         "mounted",
+        "attached",
+        "fixed",
+        "pinned",
+        "taped",
+        "hooked",
+        "plugged",
+        "folded",
+        "stacked",
+        "piled",
+        "displayed",
+        "arranged",
+        "parked",
+        "propped",
+        "perched",
+        "tucked",
         "kept",
         "stored",
         "put",

@@ -53,7 +53,8 @@ def _run(*args: str) -> subprocess.CompletedProcess[str]:
 @pytest.mark.parametrize(
     "args,message",
     [
-        (["ground", "demo", "cup -- on table"], "line 1: expected"),
+        (["ground", "demo", "cup -- on table", "--dsl"], "line 1: expected"),
+        (["ground", "demo", "asdf qwer"], "asdf"),
         (["ground", "no/such/scene.json", QUERY], "does not exist"),
         (["ground", "scannet:scene9999_99", QUERY, "--data-root", "/nonexistent"], "objects.jsonl.gz"),
         (["ground", "demo", "target @ cup; cup -- facing -- sofa"], "cannot read the spatial phrase"),

@@ -1,0 +1,260 @@
+"""The offline parser: English referring expressions to query graphs, conventions, vocabulary and errors.
+
+The cases here are not in the parse benchmark (ovsg/data/parse_benchmark_v1.jsonl), so they also
+check that the parser generalises beyond the queries it was written against.
+"""
+
+from __future__ import annotations
+
+import logging
+import subprocess
+import sys
+
+import pytest
+
+from ovsg.parsing import OfflineParser, SceneVocabulary, create_parser, parse_query
+from ovsg.parsing.offline import parse_uncached, time_offline_parse
+from ovsg.query.dsl import format_dsl, parse_dsl
+from ovsg.query.graph import QueryNode
+from ovsg.spatial.keywords import base_relations_of
+from ovsg.spatial.superlatives import read_superlative
+
+CASES = [
+    # commands and questions: their opening words are dropped
+    ("hey robot, go get me the orange juice in the fridge", "target @ orange juice; orange juice -- in -- fridge"),
+    ("could you locate the laptop charger under the desk?", "target @ laptop charger; laptop charger -- under -- desk"),
+    ("pick the bottle that is placed inside the fridge", "target @ bottle; bottle -- inside -- fridge"),
+    ("Look for the umbrella by the entrance", "target @ umbrella; umbrella -- by -- entrance"),
+    ("find Usopp", "target @ usopp {agent}"),
+    ("where is the bedroom?", "target @ bedroom {region}"),
+    ("Where could the remote be? Maybe under the couch cushion.", "target @ remote; remote -- under -- couch cushion"),
+    ("Robot, I dropped my earring. It is somewhere under the bed.", "target @ earring; earring -- under -- bed"),
+    ("I think the glasses are on the nightstand", "target @ glasses; glasses -- on -- nightstand"),
+    # spatial wording
+    ("the stool to the far right of the counter", "target @ stool; stool -- far right of -- counter"),
+    (
+        "the lamp positioned on the left hand side of the sofa",
+        "target @ lamp; lamp -- on the left hand side of -- sofa",
+    ),
+    ("the speaker mounted above the door", "target @ speaker; speaker -- above -- door"),
+    ("find the pillow at the head of the bed", "target @ pillow; pillow -- near -- bed"),
+    ("the second drawer of the dresser", "target @ second drawer; second drawer -- in -- dresser"),
+    # "with ... it", inverse verbs: the other entity is the subject
+    ("the chair with the jacket on it", "target @ chair; jacket -- on -- chair"),
+    ("the table with two chairs next to it", "target @ table; chair -- next to -- table"),
+    ("the desk that has a lamp and a laptop on it", "target @ desk; lamp -- on -- desk; laptop -- on -- desk"),
+    ("the bookcase holding the photo albums", "target @ bookcase; photo album -- on -- bookcase"),
+    ("select the bed that is supporting the pillow", "target @ bed; pillow -- on -- bed"),
+    # agents and abstract relations
+    ("the bin that the robot uses", "target @ bin; robot {agent} -- use [abstract] -- bin"),
+    (
+        "the cup which Nami likes and Zoro hates",
+        "target @ cup; nami {agent} -- like [abstract] -- cup; zoro {agent} -- hate [abstract] -- cup",
+    ),
+    ("the printer that Nami is neutral about", "target @ printer; nami {agent} -- neutral [abstract] -- printer"),
+    ("show me the shoes that belong to Sanji", "target @ shoe; sanji {agent} -- own [abstract] -- shoe"),
+    ("Zoro's bed", "target @ bed; zoro {agent} -- own [abstract] -- bed"),
+    ("the lamp near Nami", "target @ lamp; lamp -- near -- nami {agent}"),
+    (
+        "the chair that Luffy is sitting on, in the dining room",
+        "target @ chair; luffy {agent} -- on -- chair; chair -- in -- dining room {region}",
+    ),
+    ("the mug zoro likes", "target @ mug; zoro {agent} -- like [abstract] -- mug"),
+    # superlatives and between
+    (
+        "the tallest bookshelf in the study",
+        "target @ bookshelf; bookshelf -- tallest [superlative]; bookshelf -- in -- study {region}",
+    ),
+    (
+        "the armchair that is the farthest from the fireplace",
+        "target @ armchair; armchair -- farthest from [superlative] -- fireplace",
+    ),
+    (
+        "the night stand that is closer to the door",
+        "target @ night stand; night stand -- closest to [superlative] -- door",
+    ),
+    ("the towel farther away from the sink", "target @ towel; towel -- farthest from [superlative] -- sink"),
+    ("the monitor on the left", "target @ monitor; monitor -- leftmost [superlative]"),
+    (
+        "the lamp standing next to the bed on the right side",
+        "target @ lamp; lamp -- next to -- bed; lamp -- rightmost [superlative]",
+    ),
+    ("the chair closest to Zoro", "target @ chair; chair -- closest to [superlative] -- zoro {agent}"),
+    (
+        "the green cup in between the kettle and the red mug",
+        "target @ green cup; green cup -- between -- kettle & red mug",
+    ),
+    (
+        "find the plant that is in the middle of the couch and the tv stand",
+        "target @ plant; plant -- between -- couch & tv stand",
+    ),
+    # chains, several relations, viewpoint clauses
+    (
+        "the cup that is on the table that is in the kitchen",
+        "target @ cup; cup -- on -- table; table -- in -- kitchen {region}",
+    ),
+    ("the book lying on the floor beside the bed", "target @ book; book -- on -- floor; book -- beside -- bed"),
+    (
+        "find the mug that is to the left of the sink and in front of the window",
+        "target @ mug; mug -- left of -- sink; mug -- in front of -- window",
+    ),
+    (
+        "looking at the front of the cabinet, select the box that is on the left of it",
+        "target @ box; box -- on the left of -- cabinet",
+    ),
+    (
+        "I left my phone next to the toaster, can you bring it?",
+        "target @ phone; phone -- next to -- toaster",
+    ),
+    (
+        "The radiator is below the window and to the right of the desk.",
+        "target @ radiator; radiator -- below -- window; radiator -- right of -- desk",
+    ),
+    (
+        "there is a white pillow on the bed. it is the one closest to the wall.",
+        "target @ white pillow; white pillow -- on -- bed; white pillow -- closest to [superlative] -- wall",
+    ),
+    ("the shelf holding books and plants", "target @ shelf; book -- on -- shelf; plant -- on -- shelf"),
+    # "one" stands for the kind named before it
+    ("Among the chairs, the one closest to the door", "target @ chair; chair -- closest to [superlative] -- door"),
+    ("of all the pillows, the smallest one", "target @ pillow; pillow -- smallest [superlative]"),
+]
+
+
+@pytest.fixture(scope="module")
+def parser() -> OfflineParser:
+    return OfflineParser()
+
+
+@pytest.mark.parametrize("text, expected", CASES, ids=[c[0][:40] for c in CASES])
+def test_parses_english(parser: OfflineParser, text: str, expected: str) -> None:
+    got = parser.parse(text)
+    assert format_dsl(got) == format_dsl(parse_dsl(expected))
+
+
+def test_method_examples(parser: OfflineParser) -> None:
+    assert parser.parse("I want to get the cracker box around the table in the kitchen") == parse_dsl(
+        "target @ cracker box; cracker box -- around -- table; table -- in -- kitchen {region}"
+    )
+    assert parser.parse("Can you find Mary's favourite coffee cup? It might be in the kitchen") == parse_dsl(
+        "target @ coffee cup; mary {agent} -- like [abstract] -- coffee cup; coffee cup -- in -- kitchen {region}"
+    )
+
+
+def test_between_two_of_a_kind_names_both_anchors(parser: OfflineParser) -> None:
+    edge = parser.parse("the lamp sandwiched between two vases").edges[0]
+    assert (edge.phrase, edge.object, edge.object2) == ("between", QueryNode("vase"), QueryNode("vase"))
+
+
+# --------------------------------------------------------------------------- scene vocabulary
+ZORO_SCENE = SceneVocabulary(
+    agents=frozenset({"Zoro"}), regions=frozenset({"kitchen", "pantry nook"}), objects=frozenset({"espresso machine"})
+)
+
+
+def test_vocabulary_makes_a_lower_case_word_an_agent(parser: OfflineParser) -> None:
+    without = parser.parse("the chair next to zoro")
+    assert without.edges[0].object == QueryNode("zoro", "object")
+    with_scene = parser.parse("the chair next to zoro", ZORO_SCENE)
+    assert with_scene.edges[0].object == QueryNode("zoro", "agent")
+
+
+def test_vocabulary_region_names_and_multiword_labels(parser: OfflineParser) -> None:
+    got = parser.parse("the mug in the pantry nook", ZORO_SCENE)
+    assert got.edges[0].object == QueryNode("pantry nook", "region")
+    assert parser.parse("where is the pantry nook", ZORO_SCENE).target == QueryNode("pantry nook", "region")
+
+
+def test_vocabulary_from_a_scene_graph(demo_graph) -> None:
+    vocab = SceneVocabulary.from_graph(demo_graph)
+    assert {"zoro", "nami", "luffy"} <= vocab.agents
+    assert {"kitchen", "living room"} <= vocab.regions
+    assert "espresso machine" in vocab.objects
+    assert vocab.type_of("Living  Room") == "region" and vocab.type_of("nothing") is None
+
+
+def test_parse_query_reads_dsl_or_english() -> None:
+    dsl = "target @ cup; cup -- on -- shelf"
+    assert parse_query(dsl) == parse_dsl(dsl)
+    assert parse_query("the cup on the shelf") == parse_dsl(dsl)
+    assert parse_query("the cup on the shelf", dsl=False) == parse_dsl(dsl)
+    with pytest.raises(ValueError, match="line 1: expected 'target @ NAME"):
+        parse_query("the cup on the shelf", dsl=True)
+
+
+def test_create_parser_by_name() -> None:
+    assert isinstance(create_parser("Offline"), OfflineParser)
+    with pytest.raises(ValueError, match="unknown query parser 'gpt'.*llm, offline"):
+        create_parser("gpt")
+
+
+# --------------------------------------------------------------------------- bad input
+@pytest.mark.parametrize(
+    "text, problem",
+    [
+        ("", "empty"),
+        ("   ", "empty"),
+        ("???", "has no words"),
+        ("asdf qwer", "no word of it .* is English"),
+        ("on the table", "could not find what to look for"),
+        ("the one on the left", "could not find what to look for"),
+        ("go to the nearest chair", "'nearest' .* compares distances"),
+        ("the chair that is closest", "'closest' .* nothing follows to measure from"),
+        ("the cup next to the cup", "to itself"),
+    ],
+)
+def test_bad_queries_raise_a_clear_value_error(parser: OfflineParser, text: str, problem: str) -> None:
+    with pytest.raises(ValueError, match=problem):
+        parser.parse(text)
+
+
+def test_word_salad_gives_a_graph_or_a_value_error() -> None:
+    import random
+
+    words = "the a cup on left of it its top 's and between with two closest far one . ; - ' zoro likes in".split()
+    rng = random.Random(0)
+    for _ in range(300):
+        text = " ".join(rng.choice(words) for _ in range(rng.randint(1, 10)))
+        try:
+            parse_uncached(text)
+        except ValueError:
+            pass
+
+
+def test_ignored_content_words_are_logged(parser: OfflineParser, caplog: pytest.LogCaptureFixture) -> None:
+    with caplog.at_level(logging.WARNING, logger="ovsg.parsing.offline"):
+        got = parse_uncached("the chair facing the window")
+    assert got == parse_dsl("target @ chair")
+    assert "ignored the word(s) 'facing', 'window'" in caplog.text
+
+
+# --------------------------------------------------------------------------- what it emits
+def test_every_emitted_phrase_is_readable_by_the_scorers(parser: OfflineParser) -> None:
+    from ovsg.evaluation.parse_eval import load_benchmark
+
+    queries = [c.query for c in load_benchmark()] + [c[0] for c in CASES]
+    for query in queries:
+        for edge in parser.parse(query).edges:
+            if edge.type == "superlative":
+                read_superlative(edge.phrase)
+            elif edge.type == "spatial" and edge.object2 is None:
+                assert base_relations_of(edge.phrase), (query, edge.phrase)
+            elif edge.type == "spatial":
+                assert edge.phrase == "between"
+
+
+def test_results_are_cached_per_text_and_vocabulary(parser: OfflineParser) -> None:
+    assert parser.parse("the red cup on the shelf") is parser.parse("the red cup on the shelf")
+    assert parser.parse("the cup near zoro", ZORO_SCENE) != parser.parse("the cup near zoro")
+
+
+def test_importing_ovsg_does_not_import_spacy() -> None:
+    code = "import sys, ovsg, ovsg.parsing, ovsg.evaluation.parse_eval; print('spacy' in sys.modules)"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "False"
+
+
+def test_time_offline_parse_reports_latency() -> None:
+    report = time_offline_parse(5)
+    assert report["queries"] == 5
+    assert 0 < report["p50_ms"] <= report["p95_ms"]
