@@ -206,4 +206,12 @@ def run_benchmark(
         rng = np.random.default_rng(seed)
         spec = synthetic_scene(n, rng)
         rows.append(time_scene(spec, encoders, sample_queries(spec, queries, rng), config))
-    return {"encoder_load_s": round(load_s, 2), "method": method, "seed": seed, "rows": rows}
+    from ovsg.parsing import time_offline_parse
+
+    return {
+        "encoder_load_s": round(load_s, 2),
+        "method": method,
+        "seed": seed,
+        "rows": rows,
+        "offline_parse": time_offline_parse(),
+    }

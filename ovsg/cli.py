@@ -239,6 +239,8 @@ def _bench(args: argparse.Namespace) -> int:
         print(
             f"{row['scene']:<28}{row['objects']:>8}{row['build_ms']:>10.1f}{row['p50_ms']:>14.2f}{row['p95_ms']:>14.2f}"
         )
+    parse = report["offline_parse"]
+    print(f"offline parse (English -> query graph): p50 {parse['p50_ms']:.2f} ms, p95 {parse['p95_ms']:.2f} ms")
     return 0
 
 
