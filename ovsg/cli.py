@@ -27,6 +27,7 @@ EVAL_COMMANDS: dict[str, str] = {
     "referit3d": "ovsg.evaluation.referit3d",
     "scanrefer": "ovsg.evaluation.scanrefer",
     "parse": "ovsg.evaluation.parse_eval",
+    "emulated": "ovsg.evaluation.emulated",
 }
 
 

@@ -6,6 +6,11 @@ gathers, for every query neighbour, the (candidate, scene node) pairs that could
 play it, in one batch per neighbour (nearest matching anchors from a k-d tree for
 spatial relations, stated relations for abstract ones), and hands the resulting
 ``MatchTable`` to the chosen graph scorer.
+
+Edge distances: 1 - dot of word vectors for stated (abstract) relations, as in the paper;
+for spatial, ternary and superlative relations the negative log-likelihood of the relation,
+so that L(e) = p ** (1 / sigma_e). The paper's 1 - p saturates: every pair that is clearly
+false gets the same distance 1, and far-off pairs tie instead of ranking.
 """
 
 from __future__ import annotations
@@ -16,7 +21,7 @@ from typing import Any
 
 import numpy as np
 from scipy.spatial import cKDTree
-from scipy.special import expit
+from scipy.special import log_expit
 
 from ovsg.graph.predicates import canonical_predicate
 from ovsg.graph.scene_graph import Node, SceneGraph
@@ -27,6 +32,7 @@ from ovsg.query.dsl import format_edge, parse_dsl
 from ovsg.query.graph import Neighbour, QueryGraph, QueryNode
 from ovsg.scorers.graph_scorers import SCORERS, ScoredCandidates
 from ovsg.spatial.frames import WORLD_LOOK, look_for_anchor, to_frame
+from ovsg.spatial.keywords import UnknownPhraseError
 from ovsg.spatial.rules import between_fraction
 from ovsg.spatial.scorer import SPATIAL_SCORERS, SpatialScorer
 from ovsg.spatial.superlatives import goodness, read_superlative
@@ -94,8 +100,14 @@ class Grounder:
     def match_table(self, query: QueryGraph) -> MatchTable:
         """Candidates of the query's target and the pairs of every query neighbour (see ``MatchTable``)."""
         candidates, target_dist = self._candidates(query)
-        edges = [self._edge_pairs(n, candidates) for n in query.neighbours()]
-        return MatchTable(candidates, target_dist, edges)
+        edges, ignored = [], []
+        for neighbour in query.neighbours():
+            try:
+                edges.append(self._edge_pairs(neighbour, candidates))
+            except UnknownPhraseError as err:  # one unreadable relation should not sink the whole query
+                log.warning("ignoring the relation %r: %s", format_edge(neighbour.edge), err)
+                ignored.append(f"{format_edge(neighbour.edge)}: {err}")
+        return MatchTable(candidates, target_dist, edges, ignored)
 
     # ----------------------------------------------------------------- stage 1
     def _name_distances(self, name: str, type_name: str) -> tuple[np.ndarray, np.ndarray]:
@@ -154,8 +166,8 @@ class Grounder:
         other = pool[pos]
         cand = candidates[owner]
         subject, anchor = (cand, other) if neighbour.target_is_subject else (other, cand)
-        p = self._spatial_likelihood(neighbour.edge.phrase, subject, anchor)
-        return EdgePairs(neighbour, "pose", owner, other, pool_dist[pos], 1.0 - p, np.full(len(owner), -1))
+        edge_dist = -self._spatial_log_likelihood(neighbour.edge.phrase, subject, anchor)
+        return EdgePairs(neighbour, "pose", owner, other, pool_dist[pos], edge_dist, np.full(len(owner), -1))
 
     def _between_pairs(self, neighbour: Neighbour, candidates: np.ndarray) -> EdgePairs:
         """Ternary "between": each candidate with pairs of its nearest anchors of both names."""
@@ -174,8 +186,8 @@ class Grounder:
         node_dist = first_dist[pos1[i1]][keep] + second_dist[pos2[i2]][keep]
         boxes = self.graph.boxes
         inside = between_fraction(boxes[candidates[owner]], boxes[a1], boxes[a2])
-        p = expit((inside - BETWEEN_MIN_SHARE) / BETWEEN_TEMPERATURE)
-        return EdgePairs(neighbour, "between", owner, a1, node_dist, 1.0 - p, np.full(len(owner), -1), a2)
+        edge_dist = -log_expit((inside - BETWEEN_MIN_SHARE) / BETWEEN_TEMPERATURE)
+        return EdgePairs(neighbour, "between", owner, a1, node_dist, edge_dist, np.full(len(owner), -1), a2)
 
     def _superlative_pairs(self, neighbour: Neighbour, candidates: np.ndarray) -> EdgePairs:
         """Superlatives rank the candidates against each other (per anchor when there is one)."""
@@ -186,9 +198,8 @@ class Grounder:
             if neighbour.nodes:
                 raise GroundingError(f"the superlative {neighbour.edge.phrase!r} takes no reference entity")
             good = goodness(sup, boxes[candidates])
-            p = np.exp(-(good.max() - good) / sup.scale)
-            owner = np.arange(c)
-            return EdgePairs(neighbour, "rank", owner, candidates, np.zeros(c), 1.0 - p, np.full(c, -1))
+            edge_dist = (good.max() - good) / sup.scale
+            return EdgePairs(neighbour, "rank", np.arange(c), candidates, np.zeros(c), edge_dist, np.full(c, -1))
         if not neighbour.nodes:
             raise GroundingError(f"the superlative {neighbour.edge.phrase!r} needs a reference entity")
         pool, pool_dist = self._anchor_pool(neighbour.node)
@@ -201,8 +212,8 @@ class Grounder:
         good = goodness(sup, boxes[candidates[owner]], boxes[other])
         best = np.full(len(pool), -np.inf)
         np.maximum.at(best, pos, good)  # the best candidate for each anchor
-        p = np.exp(-(best[pos] - good) / sup.scale)
-        return EdgePairs(neighbour, "rank", owner, other, pool_dist[pos], 1.0 - p, np.full(len(owner), -1))
+        edge_dist = (best[pos] - good) / sup.scale
+        return EdgePairs(neighbour, "rank", owner, other, pool_dist[pos], edge_dist, np.full(len(owner), -1))
 
     def _nearest(self, candidates: np.ndarray, pool: np.ndarray, k: int) -> tuple[np.ndarray, np.ndarray]:
         """Each candidate with its nearest ``k`` pool nodes, itself excluded (all when the pool is small).
@@ -226,8 +237,8 @@ class Grounder:
         keep = pool[pos] != candidates[owner]
         return owner[keep], pos[keep]
 
-    def _spatial_likelihood(self, phrase: str, subject: np.ndarray, anchor: np.ndarray) -> np.ndarray:
-        """Likelihood that ``phrase`` describes each (subject, anchor) pose pair, in the configured frame."""
+    def _spatial_log_likelihood(self, phrase: str, subject: np.ndarray, anchor: np.ndarray) -> np.ndarray:
+        """Log-likelihood that ``phrase`` describes each (subject, anchor) pose pair, in the configured frame."""
         if len(subject) == 0:
             return np.zeros(0)
         if self.config.frame == "anchor":
@@ -236,7 +247,7 @@ class Grounder:
             look = np.broadcast_to(WORLD_LOOK, (len(anchor), 2))
         origin = self.graph.centers[anchor, :2]
         boxes, facing = self.graph.boxes, self.graph.facing
-        return self.spatial.score(
+        return self.spatial.log_score(
             phrase,
             to_frame(boxes[subject], look, origin, facing[subject]),
             to_frame(boxes[anchor], look, origin, facing[anchor]),
@@ -278,6 +289,8 @@ class Grounder:
             },
             "edges": [],
         }
+        if table.ignored:
+            explanation["ignored"] = list(table.ignored)
         for edge, best in zip(table.edges, scored.best_pair):
             entry: dict[str, Any] = {"query": format_edge(edge.neighbour.edge)}
             p = int(best[i])

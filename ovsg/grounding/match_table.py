@@ -7,7 +7,7 @@ scorer reduces these to one score per candidate without touching the scene again
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Literal
 
 import numpy as np
@@ -47,6 +47,8 @@ class MatchTable:
     candidates: np.ndarray
     target_dist: np.ndarray
     edges: list[EdgePairs]
+    #: Query relations left out because the scorer cannot read them, with the reason.
+    ignored: list[str] = field(default_factory=list)
 
     def subgraph_sizes(self) -> np.ndarray:
         """|S_s| of each candidate's local subgraph: itself plus each distinct neighbour and its edge."""

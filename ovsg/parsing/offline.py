@@ -189,6 +189,10 @@ def _check_known_words(text: str, tokens: list[_Tok], vocabulary: SceneVocabular
 _Repeat = tuple[QueryNode, str, bool]
 
 
+#: Words a viewpoint clause may run on after its object before the comma that ends it.
+VIEWPOINT_TAIL = 10
+
+
 class _Reader:
     """One pass over the tagged words of a query, building the query graph."""
 
@@ -282,12 +286,20 @@ class _Reader:
             return
         save, self.i = self.i, end
         mention = self._noun_phrase()
-        if mention is None or not self._at_word(self.i, ","):
+        comma = self._comma_within(self.i, VIEWPOINT_TAIL) if mention is not None else None
+        if comma is None:
             self.i = save
             return
         self.mentions.append(mention.node)
-        self.i += 1
+        self.i = comma + 1
         self._skip_fillers()
+
+    def _comma_within(self, i: int, n: int) -> int | None:
+        """The first comma at or after ``i`` within ``n`` words ("facing the couch from the side you sit on it,")."""
+        for k in range(i, min(i + n + 1, len(self.words))):
+            if self._at_word(k, ","):
+                return k
+        return None
 
     def _group(self) -> None:
         """ "Among the chairs, the one ...", "of all the pillows, the smallest one": the kind "one" stands for."""
@@ -745,18 +757,25 @@ class _Reader:
         return tok.title and tok.tag in {"NNP", "NNPS"} and not self.toks[name[-1]].title
 
     def _node(self, name: list[int], role: str | None) -> QueryNode:
+        text = self._name_text(name, singular=True)
+        as_written = self._name_text(name, singular=False)
+        if as_written != text and as_written in self.vocab.objects and text not in self.vocab.objects:
+            text = as_written  # the scene's own label is plural ("kitchen cabinets", "books")
+        return QueryNode(text, self._type_of(text, [self.toks[k] for k in name], role))
+
+    def _name_text(self, name: list[int], singular: bool) -> str:
         words: list[str] = []
         for k in name:
             tok = self.toks[k]
             word = tok.word
-            if k == name[-1] and tok.tag in {"NNS", "NNPS"} and word not in lx.PLURALIA_TANTUM and tok.lemma.isalpha():
+            plural = tok.tag in {"NNS", "NNPS"} and word not in lx.PLURALIA_TANTUM and tok.lemma.isalpha()
+            if singular and k == name[-1] and plural:
                 word = tok.lemma
             if tok.joined and words:
                 words[-1] += "-" + word
             else:
                 words.append(word)
-        text = " ".join(words)
-        return QueryNode(text, self._type_of(text, [self.toks[k] for k in name], role))
+        return " ".join(words)
 
     def _type_of(self, text: str, name: list[_Tok], role: str | None) -> str:
         known = self.vocab.type_of(text)

@@ -22,6 +22,7 @@ DIRECTION_WORDS = {
     "back": "behind",
     "rear": "behind",
     "beyond": "behind",
+    "ahead": "front",
 }
 #: Words that name a vertical or containment relation.
 VERTICAL_WORDS = {
@@ -60,6 +61,8 @@ NEAR_WORDS = {
     "alongside",
     "neighbouring",
     "neighboring",
+    "vicinity",
+    "proximity",
 }
 #: Words that carry no relation of their own.
 FILLER = {
@@ -108,6 +111,15 @@ FILLER = {
     "most",
     "very",
     "also",
+    "little",
+    "bit",
+    "hanging",
+    "immediately",
+    "off",
+    "toward",
+    "towards",
+    "facing",
+    "way",
 }
 _WORD = re.compile(r"[a-z]+")
 
@@ -128,6 +140,8 @@ def base_relations_of(phrase: str) -> tuple[str, ...]:
     if direction:
         # "on the left of", "in front of", "at the back of": the preposition only carries the direction
         vertical -= {"on", "in"}
+    if any(w in NEAR_WORDS for w in words):
+        vertical -= {"in"}  # "in the vicinity of", "in proximity to"
     near = {"near"} if any(w in NEAR_WORDS for w in words) and not (direction or vertical) else set()
     found = direction | vertical | near
     unknown = [

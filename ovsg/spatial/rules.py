@@ -78,6 +78,20 @@ def _under(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return np.minimum(b[:, 2] - a[:, 5] + SUPPORT_TOLERANCE, _footprint_overlap(a, b))
 
 
+#: Weight of the centre distance in ``proximity``: it only tells apart boxes that touch.
+CENTRE_TIEBREAK = 0.1
+
+
+def proximity(subject: np.ndarray, anchor: np.ndarray) -> np.ndarray:
+    """How far apart two boxes are, for "closest" and "near": their closest points' distance,
+    plus a little of their centres' distance so that touching boxes still rank.
+
+    Shapes:
+        subject, anchor: (M, 6) -> (M,) metres
+    """
+    return box_gap(subject, anchor) + CENTRE_TIEBREAK * np.linalg.norm(centers(subject) - centers(anchor), axis=-1)
+
+
 def _near(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return NEAR_DISTANCE - box_gap(a, b)
 

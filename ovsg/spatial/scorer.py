@@ -10,12 +10,11 @@ from __future__ import annotations
 from abc import ABC, abstractmethod
 
 import numpy as np
-from scipy.special import expit
+from scipy.special import log_expit
 
-from ovsg.graph.box import box_gap
 from ovsg.registry import Registry
 from ovsg.spatial.keywords import base_relations_of
-from ovsg.spatial.rules import DIRECTIONAL, lateral_margin, margin
+from ovsg.spatial.rules import DIRECTIONAL, lateral_margin, margin, proximity
 
 #: Relations for which, of two anchors that both satisfy it, the nearer one is meant.
 PROXIMAL = (*DIRECTIONAL, "near")
@@ -33,6 +32,14 @@ class SpatialScorer(ABC):
         Shapes:
             subject: (M, 6), anchor: (M, 6) boxes in the pair's frame -> (M,)
         """
+
+    def log_score(self, phrase: str, subject: np.ndarray, anchor: np.ndarray) -> np.ndarray:
+        """``log(score)``, the form the matcher uses: it keeps far-off pairs ranked instead of tied at 0.
+
+        Shapes:
+            subject: (M, 6), anchor: (M, 6) -> (M,) <= 0
+        """
+        return np.log(np.maximum(self.score(phrase, subject, anchor), np.finfo(np.float64).tiny))
 
     def check_phrase(self, phrase: str) -> None:
         """Raise ``ValueError`` early when the scorer cannot read ``phrase`` at all."""
@@ -66,16 +73,15 @@ class GeometricRuleScorer(SpatialScorer):
         base_relations_of(phrase)
 
     def score(self, phrase: str, subject: np.ndarray, anchor: np.ndarray) -> np.ndarray:
+        return np.exp(self.log_score(phrase, subject, anchor))
+
+    def log_score(self, phrase: str, subject: np.ndarray, anchor: np.ndarray) -> np.ndarray:
         relations = base_relations_of(phrase)
-        p = np.ones(len(subject))
+        log_p = np.zeros(len(subject))
         for rel in relations:
-            p *= _sigmoid(margin(rel, subject, anchor) / self.temperature)
+            log_p += log_expit(margin(rel, subject, anchor) / self.temperature)
         if len(relations) == 1 and relations[0] in DIRECTIONAL:  # a lone direction: straight out, not diagonal
-            p *= _sigmoid(lateral_margin(relations[0], subject, anchor) / self.lateral_temperature)
+            log_p += log_expit(lateral_margin(relations[0], subject, anchor) / self.lateral_temperature)
         if any(rel in PROXIMAL for rel in relations):
-            p *= np.exp(-box_gap(subject, anchor) / self.proximity_scale)
-        return p
-
-
-def _sigmoid(x: np.ndarray) -> np.ndarray:
-    return expit(x)  # stays > 0 far into the tail, so distant pairs still rank instead of tying at 0
+            log_p -= proximity(subject, anchor) / self.proximity_scale
+        return log_p

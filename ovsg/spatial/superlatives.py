@@ -14,8 +14,9 @@ from functools import lru_cache
 
 import numpy as np
 
-from ovsg.graph.box import box_gap, centers, sizes
+from ovsg.graph.box import centers, sizes
 from ovsg.spatial.keywords import UnknownPhraseError
+from ovsg.spatial.rules import proximity
 
 
 @dataclass(frozen=True)
@@ -68,10 +69,9 @@ def goodness(sup: Superlative, subject: np.ndarray, anchor: np.ndarray | None = 
         subject: (M, 6), anchor: (M, 6) for anchored superlatives -> (M,)
     """
     if sup.anchored:
-        # distance between the boxes' closest points; touching boxes are told apart by their centres
         if anchor is None:
             raise ValueError("this superlative compares distances to an anchor, but none was given")
-        value = box_gap(subject, anchor) + 0.1 * np.linalg.norm(centers(subject) - centers(anchor), axis=1)
+        value = proximity(subject, anchor)
     elif sup.measure == "log_volume":
         value = np.log(np.prod(np.maximum(sizes(subject), 1e-3), axis=1)) / 3.0
     elif sup.measure == "height":

@@ -57,7 +57,7 @@ def _run(*args: str) -> subprocess.CompletedProcess[str]:
         (["ground", "demo", "asdf qwer"], "asdf"),
         (["ground", "no/such/scene.json", QUERY], "does not exist"),
         (["ground", "scannet:scene9999_99", QUERY, "--data-root", "/nonexistent"], "objects.jsonl.gz"),
-        (["ground", "demo", "target @ cup; cup -- facing -- sofa"], "cannot read the spatial phrase"),
+        (["ground", "demo", "target @ cup; cup -- on -- shelf", "--spatial-scorer", "nope"], "unknown spatial scorer"),
     ],
 )
 def test_errors_are_one_line_with_exit_code_2(args, message):

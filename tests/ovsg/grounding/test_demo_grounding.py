@@ -76,9 +76,12 @@ def test_missing_target_type_is_a_clear_error(demo_graph):
         Grounder(_without_regions(demo_graph)).ground("target @ garage {region}")
 
 
-def test_unknown_spatial_phrase_names_the_word(demo_graph):
-    with pytest.raises(ValueError, match="facing"):
-        Grounder(demo_graph).ground("target @ cup; cup -- facing -- sofa")
+def test_unreadable_spatial_phrase_is_ignored_and_reported(demo_graph, caplog):
+    with caplog.at_level("WARNING", logger="ovsg.grounding.engine"):
+        results = Grounder(demo_graph).ground("target @ cup; cup -- facing -- sofa; cup -- on -- shelf")
+    assert "ignoring the relation" in caplog.text and "'facing'" in caplog.text
+    assert results[0].node.id == 6  # the readable relation still decides
+    assert "facing" in results[0].explanation["ignored"][0]
 
 
 def test_context_the_scene_lacks_gives_zero_scores(demo_graph):
