@@ -47,6 +47,10 @@ __all__ = [
     "SpatialScorer",
     "TextEncoder",
     "create_encoder",
+    "create_model",
+    "export",
+    "list_models",
+    "load",
     "create_parser",
     "format_dsl",
     "load_scene",
@@ -56,6 +60,18 @@ __all__ = [
     "register_node_type",
     "register_relation_type",
 ]
+
+
+#: Model API (torch), imported on first use so that ``import ovsg`` stays light.
+_MODEL_API = ("create_model", "export", "load", "list_models")
+
+
+def __getattr__(name: str) -> object:
+    if name in _MODEL_API:
+        from ovsg import models
+
+        return getattr(models, name)
+    raise AttributeError(f"module 'ovsg' has no attribute {name!r}")
 
 
 def load_scene(

@@ -44,6 +44,8 @@ SMALL_OBJECTS = {
     "phone": (0.08, 0.15, 0.01),
 }
 ROOM_SIZE = 6.0
+#: Pose pairs of one SRP batch: every candidate-neighbour pair of a 130-object scene (16 neighbours each).
+SRP_BATCH = 130 * 16
 OBJECTS_PER_ROOM = 25
 #: Relations tried, in order, when turning a (target, anchor) pair into a query edge.
 QUERY_RELATIONS = (("on",), ("under",), ("left",), ("right",), ("front",), ("behind",), ("near",))
@@ -206,12 +208,19 @@ def run_benchmark(
         rng = np.random.default_rng(seed)
         spec = synthetic_scene(n, rng)
         rows.append(time_scene(spec, encoders, sample_queries(spec, queries, rng), config))
+    from ovsg.evaluation.srp_eval import time_srp_batch
     from ovsg.parsing import time_offline_parse
 
+    try:
+        srp = time_srp_batch(SRP_BATCH)
+    except FileNotFoundError as err:
+        log.warning("skipping the SRP timing: %s", err)
+        srp = None
     return {
         "encoder_load_s": round(load_s, 2),
         "method": method,
         "seed": seed,
         "rows": rows,
         "offline_parse": time_offline_parse(),
+        "srp_batch": srp,
     }

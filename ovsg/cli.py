@@ -28,6 +28,7 @@ EVAL_COMMANDS: dict[str, str] = {
     "scanrefer": "ovsg.evaluation.scanrefer",
     "parse": "ovsg.evaluation.parse_eval",
     "emulated": "ovsg.evaluation.emulated",
+    "srp": "ovsg.evaluation.srp_eval",
 }
 
 
@@ -242,6 +243,9 @@ def _bench(args: argparse.Namespace) -> int:
         )
     parse = report["offline_parse"]
     print(f"offline parse (English -> query graph): p50 {parse['p50_ms']:.2f} ms, p95 {parse['p95_ms']:.2f} ms")
+    if report["srp_batch"] is not None:
+        srp = report["srp_batch"]
+        print(f"SRP, one batch of {srp['pairs']} pose pairs: p50 {srp['p50_ms']:.2f} ms, p95 {srp['p95_ms']:.2f} ms")
     return 0
 
 

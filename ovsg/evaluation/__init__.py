@@ -1,6 +1,1 @@
-"""Evaluation commands (``ovsg eval <what>``); each module exposes ``add_arguments`` and ``run``.
-
-Modules import torch and models only inside their functions, so listing them is cheap.
-"""
-
-from __future__ import annotations
+"""Benchmarks behind ``ovsg eval``: one module per benchmark, each with ``add_arguments`` and ``run``."""

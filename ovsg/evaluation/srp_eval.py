@@ -266,7 +266,7 @@ def time_srp_batch(
         "pairs": n_pairs,
         "p50_ms": round(float(np.percentile(times, 50)), 3),
         "p95_ms": round(float(np.percentile(times, 95)), 3),
-        "threads": torch.get_num_threads(),
+        "threads": scorer.threads or torch.get_num_threads(),
         "checkpoint": str(scorer.checkpoint),
     }
 

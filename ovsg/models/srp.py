@@ -41,7 +41,7 @@ def normalise_pose(subject: Tensor, anchor: Tensor, scale: float) -> Tensor:
     for box in (subject, anchor):
         lo, hi = box[:, :3] - origin, box[:, 3:] - origin  # (M, 3) each
         parts += [(lo + hi) / 2, lo, hi]
-    return torch.asinh(torch.cat(parts, dim=1) / scale)  # (M, 18)
+    return scale * torch.asinh(torch.cat(parts, dim=1) / scale)  # (M, 18), metres near the anchor
 
 
 class MLP(nn.Module):
@@ -77,13 +77,18 @@ class SRPConfig:
     #: Width of the predictor head, where pose and phrase features are fused by a sum.
     head_hidden: int = 128
     #: Linear layers of the head after the fusion (the last one outputs the logit).
-    head_layers: int = 2
+    head_layers: int = 1
     #: Dropout between hidden layers (training only).
     dropout: float = 0.0
     #: Metres: the knee of ``normalise_pose``'s asinh compression.
-    pose_scale: float = 1.0
+    pose_scale: float = 2.0
+    #: Outputs of the auxiliary head that regresses the base relations' signed margins (metres) from the
+    #: pose feature: a dense training signal for the pose encoder; 0 = no such head.
+    margin_outputs: int = 9
 
     def __post_init__(self) -> None:
+        if not (isinstance(self.margin_outputs, int) and self.margin_outputs >= 0):
+            raise ValueError(f"SRPConfig.margin_outputs must be an integer >= 0, got {self.margin_outputs!r}")
         for name in ("text_dim", "hidden", "pose_layers", "text_layers", "head_hidden", "head_layers"):
             if not (isinstance(getattr(self, name), int) and getattr(self, name) >= 1):
                 raise ValueError(f"SRPConfig.{name} must be a positive integer, got {getattr(self, name)!r}")
@@ -116,6 +121,7 @@ class SRPModel(nn.Module):
         self.fuse_pose = nn.Linear(c.hidden, c.head_hidden)
         self.fuse_text = nn.Linear(c.hidden, c.head_hidden, bias=False)
         self.head = MLP(c.head_hidden, c.head_hidden, 1, c.head_layers, c.dropout)
+        self.margin_head = nn.Linear(c.hidden, c.margin_outputs) if c.margin_outputs else None
 
     def pose_from_boxes(self, subject: Tensor, anchor: Tensor) -> Tensor:
         """``normalise_pose`` with this model's scale. Shapes: (M, 6), (M, 6) -> (M, 18)"""
@@ -124,6 +130,15 @@ class SRPModel(nn.Module):
     def encode_pose(self, pose: Tensor) -> Tensor:
         """Shapes: pose: (B, 18) -> (B, head_hidden), ready to fuse."""
         return self.fuse_pose(F.gelu(self.pose_encoder(pose)))
+
+    def margins(self, pose: Tensor) -> Tensor:
+        """The auxiliary head: predicted signed margins (metres) of the base relations, in rules.BASE_RELATIONS order.
+
+        Shapes: pose: (B, 18) -> (B, margin_outputs)
+        """
+        if self.margin_head is None:
+            raise ValueError("this SRP has no margin head (margin_outputs=0)")
+        return self.margin_head(self.pose_encoder(pose))
 
     def encode_text(self, text: Tensor) -> Tensor:
         """Shapes: text: (P, D) unit text features -> (P, head_hidden), ready to fuse."""

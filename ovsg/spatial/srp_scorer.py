@@ -10,6 +10,8 @@ imported only when a scorer is built, so registering it costs nothing.
 from __future__ import annotations
 
 import logging
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
@@ -37,7 +39,10 @@ class SRPScorer(SpatialScorer):
     name = "srp"
 
     def __init__(
-        self, checkpoint: str | Path = DEFAULT_CHECKPOINT, encoder_options: dict[str, str] | None = None
+        self,
+        checkpoint: str | Path = DEFAULT_CHECKPOINT,
+        encoder_options: dict[str, str] | None = None,
+        threads: int | None = 1,
     ) -> None:
         """Load an exported SRP and the encoder its card names.
 
@@ -45,6 +50,9 @@ class SRPScorer(SpatialScorer):
             checkpoint: An export folder (``model.safetensors`` + ``config.json``).
             encoder_options: Overrides of the card's encoder options, e.g. where a CLIP
                 checkpoint lives on this machine; the encoder id must still match the card.
+            threads: torch threads while scoring (restored afterwards); None keeps the process
+                setting. The SRP's matrices are small: one thread scored a 2,080-pair batch as
+                fast as two on an idle 2-core machine (14 ms) and 13x faster on a busy one.
         """
         from ovsg.models import load, read_card
 
@@ -61,21 +69,43 @@ class SRPScorer(SpatialScorer):
         options = {**spec.get("options", {}), **(encoder_options or {})}
         encoder = create_encoder(spec["name"], **{k: str(v) for k, v in options.items()})
         check_card(card, encoder, folder)
-        self._setup(load(folder), encoder, card, folder)
+        self._setup(load(folder), encoder, card, folder, threads)
 
     @classmethod
-    def from_model(cls, model: Any, encoder: TextEncoder, card: dict[str, Any] | None = None) -> SRPScorer:
+    def from_model(
+        cls, model: Any, encoder: TextEncoder, card: dict[str, Any] | None = None, threads: int | None = None
+    ) -> SRPScorer:
         """A scorer around an in-memory model (used at the end of training, before export)."""
         scorer = cls.__new__(cls)
-        scorer._setup(model, encoder, card or {}, None)
+        scorer._setup(model, encoder, card or {}, None, threads)
         return scorer
 
-    def _setup(self, model: Any, encoder: TextEncoder, card: dict[str, Any], folder: Path | None) -> None:
+    def _setup(
+        self, model: Any, encoder: TextEncoder, card: dict[str, Any], folder: Path | None, threads: int | None
+    ) -> None:
+        if threads is not None and threads < 1:
+            raise ValueError(f"threads must be >= 1 or None, got {threads}")
         self.model = model.eval()
         self.encoder = encoder
         self.card = card
         self.checkpoint = folder
+        self.threads = threads
         self._text_cache: dict[str, Any] = {}
+
+    @contextmanager
+    def _torch(self) -> Iterator[Any]:
+        """inference mode with this scorer's thread count, the process setting restored afterwards."""
+        import torch
+
+        previous = torch.get_num_threads()
+        if self.threads is not None and self.threads != previous:
+            torch.set_num_threads(self.threads)
+        try:
+            with torch.inference_mode():
+                yield torch
+        finally:
+            if torch.get_num_threads() != previous:
+                torch.set_num_threads(previous)
 
     # ------------------------------------------------------------------ SpatialScorer
     def check_phrase(self, phrase: str) -> None:
@@ -89,13 +119,11 @@ class SRPScorer(SpatialScorer):
         Shapes:
             subject: (M, 6), anchor: (M, 6) boxes in the pair's frame -> (M,)
         """
-        import torch
-
         subject, anchor = _pairs(subject, anchor)
         if len(subject) == 0:
             return np.zeros(0)
         text = self._text_feature(phrase)  # (1, Hh)
-        with torch.inference_mode():
+        with self._torch() as torch:
             pose = self.model.pose_from_boxes(torch.from_numpy(subject), torch.from_numpy(anchor)).float()
             logits = self.model.fuse(self.model.encode_pose(pose), text)  # (M,)
             return torch.sigmoid(logits).double().numpy()
@@ -107,12 +135,11 @@ class SRPScorer(SpatialScorer):
         Shapes:
             subject: (M, 6), anchor: (M, 6) -> (M, len(phrases))
         """
-        import torch
-
         subject, anchor = _pairs(subject, anchor)
-        text = torch.cat([self._text_feature(p) for p in phrases])  # (P, Hh)
+        self.encoder.encode([canonical_phrase(p) for p in phrases if canonical_phrase(p)])  # one batch, cached
         out = np.zeros((len(subject), len(phrases)))
-        with torch.inference_mode():
+        with self._torch() as torch:
+            text = torch.cat([self._text_feature(p) for p in phrases])  # (P, Hh)
             for start in range(0, len(subject), batch):
                 s = torch.from_numpy(subject[start : start + batch])
                 a = torch.from_numpy(anchor[start : start + batch])

@@ -1,0 +1,5 @@
+# Plain CSV metrics in <run folder>/csv/: logger=csv
+csv:
+  _target_: lightning.pytorch.loggers.csv_logs.CSVLogger
+  save_dir: ${paths.output_dir}
+  name: csv
