@@ -16,6 +16,11 @@ class GroundingConfig:
     spatial_scorer: str = "rules"
     #: Frame for left/right/front/behind: world axes, or the anchor's own facing frame where known.
     frame: FrameName = "world"
+    #: Referring expressions compare: "the mirror near the curtain" is the mirror nearer to it than the
+    #: others. When set, the distance of a comparative spatial edge (near, left of, ...; see
+    #: ``ovsg.spatial.scorer.is_comparative``) is how much worse the pair is than the best candidate for
+    #: the same reference entity, so an exactly named anchor is not outvoted by a look-alike one.
+    relative_relations: bool = True
     #: Likelihood temperatures: L = exp(-dist / sigma).
     sigma_v: float = 1.0
     sigma_e: float = 2.0

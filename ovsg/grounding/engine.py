@@ -34,7 +34,7 @@ from ovsg.scorers.graph_scorers import SCORERS, ScoredCandidates
 from ovsg.spatial.frames import WORLD_LOOK, look_for_anchor, to_frame
 from ovsg.spatial.keywords import UnknownPhraseError
 from ovsg.spatial.rules import between_fraction
-from ovsg.spatial.scorer import SPATIAL_SCORERS, SpatialScorer
+from ovsg.spatial.scorer import SPATIAL_SCORERS, SpatialScorer, is_comparative
 from ovsg.spatial.superlatives import goodness, read_superlative
 
 log = logging.getLogger(__name__)
@@ -167,6 +167,10 @@ class Grounder:
         cand = candidates[owner]
         subject, anchor = (cand, other) if neighbour.target_is_subject else (other, cand)
         edge_dist = -self._spatial_log_likelihood(neighbour.edge.phrase, subject, anchor)
+        if self.config.relative_relations and len(pos) and is_comparative(neighbour.edge.phrase):
+            best = np.full(len(pool), np.inf)
+            np.minimum.at(best, pos, edge_dist)  # the best candidate for each reference entity
+            edge_dist = edge_dist - best[pos]
         return EdgePairs(neighbour, "pose", owner, other, pool_dist[pos], edge_dist, np.full(len(owner), -1))
 
     def _between_pairs(self, neighbour: Neighbour, candidates: np.ndarray) -> EdgePairs:

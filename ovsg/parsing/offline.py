@@ -759,7 +759,7 @@ class _Reader:
     def _node(self, name: list[int], role: str | None) -> QueryNode:
         text = self._name_text(name, singular=True)
         as_written = self._name_text(name, singular=False)
-        if as_written != text and as_written in self.vocab.objects and text not in self.vocab.objects:
+        if as_written != text and as_written in self.vocab.objects:
             text = as_written  # the scene's own label is plural ("kitchen cabinets", "books")
         return QueryNode(text, self._type_of(text, [self.toks[k] for k in name], role))
 

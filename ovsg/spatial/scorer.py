@@ -13,7 +13,7 @@ import numpy as np
 from scipy.special import log_expit
 
 from ovsg.registry import Registry
-from ovsg.spatial.keywords import base_relations_of
+from ovsg.spatial.keywords import UnknownPhraseError, base_relations_of
 from ovsg.spatial.rules import DIRECTIONAL, lateral_margin, margin, proximity
 
 #: Relations for which, of two anchors that both satisfy it, the nearer one is meant.
@@ -46,6 +46,20 @@ class SpatialScorer(ABC):
 
 
 SPATIAL_SCORERS: Registry[type[SpatialScorer]] = Registry("spatial scorer")
+
+
+def is_comparative(phrase: str) -> bool:
+    """Whether a phrase ranks candidates against each other: "near", "left of" (not "on", "above", "in").
+
+    "The mirror near the curtain" is the mirror nearer to it than the other mirrors, while "the cup
+    on the table" is true or false of each cup by itself. Phrases the keyword reading cannot
+    place are treated as absolute.
+    """
+    try:
+        relations = base_relations_of(phrase)
+    except UnknownPhraseError:
+        return False
+    return all(rel in PROXIMAL for rel in relations)
 
 
 @SPATIAL_SCORERS.register("rules")

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 
 from ovsg.grounding.config import GroundingConfig
@@ -111,3 +112,22 @@ def test_superlatives_and_between_on_the_demo(demo_graph):
     best = grounder.ground("target @ cup; cup -- between -- espresso machine & coffee kettle")[0]
     assert best.node.id == 3
     assert best.explanation["edges"][0]["matched2"]["id"] == 15
+
+
+def test_comparative_relation_prefers_the_exactly_named_anchor(encoders):
+    """'the lamp near the chair': an armchair touching one lamp must not outvote the chair near the other."""
+    from ovsg.graph.scene_graph import Node, SceneGraph
+
+    def box(x, y, w=0.4, h=0.8):
+        return np.array([x, y, 0.0, x + w, y + w, h])
+
+    nodes = [
+        Node(1, "object", "lamp", box(0.0, 0.0)),
+        Node(2, "object", "lamp", box(5.0, 0.0)),
+        Node(3, "object", "chair", box(1.5, 0.0)),  # 1.1 m from lamp 1
+        Node(4, "object", "armchair", box(5.45, 0.0)),  # touching lamp 2
+    ]
+    graph = SceneGraph(nodes, [], encoders, name="lamps")
+    assert Grounder(graph).ground("target @ lamp; lamp -- near -- chair")[0].node.id == 1
+    absolute = Grounder(graph, GroundingConfig(relative_relations=False)).ground("target @ lamp; lamp -- near -- chair")
+    assert absolute[0].node.id == 2  # without comparison, the look-alike anchor wins
