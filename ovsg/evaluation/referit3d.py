@@ -56,7 +56,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     items = read_utterances([Path(p) for p in args.utterances], limit=args.limit)
     build = oracle_graph if args.oracle_parse else parser_graph_builder(args.parser)
-    config = GroundingConfig(method=args.method, frame=args.frame)
+    config = GroundingConfig(method=args.method, frame=args.frame, spatial_scorer=args.spatial_scorer)
     report = evaluate(items, build, args.scenes, config)
     report["parser"] = "oracle (analysis only)" if args.oracle_parse else args.parser
     print(json.dumps(report, indent=2) if args.json else format_report("ReferIt3D", report))

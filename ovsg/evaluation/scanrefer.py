@@ -30,7 +30,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     items = read_descriptions(Path(args.descriptions), ScanNetScenes(args.scenes), limit=args.limit)
-    config = GroundingConfig(method=args.method, frame=args.frame)
+    config = GroundingConfig(method=args.method, frame=args.frame, spatial_scorer=args.spatial_scorer)
     report = evaluate(items, parser_graph_builder(args.parser), args.scenes, config)
     report["parser"] = args.parser
     print(json.dumps(report, indent=2) if args.json else format_report("ScanRefer", report))
