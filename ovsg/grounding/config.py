@@ -19,7 +19,9 @@ class GroundingConfig:
     #: Referring expressions compare: "the mirror near the curtain" is the mirror nearer to it than the
     #: others. When set, the distance of a comparative spatial edge (near, left of, ...; see
     #: ``ovsg.spatial.scorer.is_comparative``) is how much worse the pair is than the best candidate for
-    #: the same reference entity, so an exactly named anchor is not outvoted by a look-alike one.
+    #: the same reference entity, so an exactly named anchor is not outvoted by a look-alike one. This
+    #: applies when one scene node matches the anchor's name best ("the curtain" presupposes one); with
+    #: several equally named anchors (tables in every room) the relation must hold outright.
     relative_relations: bool = True
     #: Likelihood temperatures: L = exp(-dist / sigma).
     sigma_v: float = 1.0

@@ -167,7 +167,9 @@ class Grounder:
         cand = candidates[owner]
         subject, anchor = (cand, other) if neighbour.target_is_subject else (other, cand)
         edge_dist = -self._spatial_log_likelihood(neighbour.edge.phrase, subject, anchor)
-        if self.config.relative_relations and len(pos) and is_comparative(neighbour.edge.phrase):
+        # "the curtain" presupposes one curtain: compare candidates only against a uniquely named anchor
+        unique_anchor = len(pool) > 0 and int(np.sum(pool_dist <= pool_dist.min() + 1e-6)) == 1
+        if self.config.relative_relations and unique_anchor and is_comparative(neighbour.edge.phrase):
             best = np.full(len(pool), np.inf)
             np.minimum.at(best, pos, edge_dist)  # the best candidate for each reference entity
             edge_dist = edge_dist - best[pos]
