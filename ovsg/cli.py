@@ -20,7 +20,7 @@ from ovsg.parsing import SceneVocabulary, parse_query
 
 log = logging.getLogger("ovsg")
 
-METHODS = ("likelihood", "jaccard", "simpson", "semantic")
+METHODS = ("likelihood", "jaccard", "simpson", "semantic", "gnn")
 PARSERS = ("offline", "llm")
 #: ``ovsg eval NAME``: each module has ``add_arguments(parser)`` and ``run(args) -> int`` and imports lazily.
 EVAL_COMMANDS: dict[str, str] = {

@@ -45,7 +45,13 @@ from ovsg.query.graph import QueryGraph
 log = logging.getLogger(__name__)
 
 #: Table labels of the paper's methods; other registered scorers appear under their own name.
-METHOD_LABELS = {"semantic": "OVIR-3D (semantic)", "jaccard": "OVSG-J", "simpson": "OVSG-S", "likelihood": "OVSG-L"}
+METHOD_LABELS = {
+    "semantic": "OVIR-3D (semantic)",
+    "jaccard": "OVSG-J",
+    "simpson": "OVSG-S",
+    "likelihood": "OVSG-L",
+    "gnn": "OVSG-GNN (learned)",
+}
 PAPER_METHODS = ("semantic", "jaccard", "simpson", "likelihood")
 #: The paper's ScanNet table: top-1 grounding success (IoU_BB >= 0.5), percent.
 PAPER_TOP1_BB = {

@@ -23,7 +23,7 @@ from ovsg.scenes.scannet import ScanNetScenes
 
 log = logging.getLogger(__name__)
 
-METHODS = ("likelihood", "jaccard", "simpson", "semantic")
+METHODS = ("likelihood", "jaccard", "simpson", "semantic", "gnn")
 
 
 def add_common_arguments(parser: argparse.ArgumentParser, default_frame: str) -> None:

@@ -10,7 +10,7 @@ from ovsg.spatial.frames import FrameName
 
 @dataclass(frozen=True)
 class GroundingConfig:
-    #: Graph scorer: likelihood (OVSG-L), jaccard (OVSG-J), simpson (OVSG-S) or semantic (no context).
+    #: Graph scorer: likelihood (OVSG-L), jaccard (OVSG-J), simpson (OVSG-S), semantic (no context), gnn (learned).
     method: str = "likelihood"
     #: Spatial scorer for spatial relations: "rules" (geometric baseline) or a trained SRP.
     spatial_scorer: str = "rules"
@@ -53,4 +53,4 @@ class GroundingConfig:
             raise ValueError(f"GroundingConfig.frame must be 'world' or 'anchor', got {self.frame!r}")
 
 
-Method = Literal["likelihood", "jaccard", "simpson", "semantic"]
+Method = Literal["likelihood", "jaccard", "simpson", "semantic", "gnn"]

@@ -16,10 +16,13 @@ from ovsg.models.factory import (
     read_card,
     verify_card,
 )
+from ovsg.models.gnn import GNNScorerConfig, GNNScorerModel
 from ovsg.models.srp import SRPConfig, SRPModel, normalise_pose
 
 __all__ = [
     "MODELS",
+    "GNNScorerConfig",
+    "GNNScorerModel",
     "SRPConfig",
     "SRPModel",
     "add_model_config",

@@ -115,7 +115,7 @@ def test_add_model_config(tmp_path: Path) -> None:
         add_model_config(bad)
 
 
-@pytest.mark.parametrize("name", list_models())
+@pytest.mark.parametrize("name", [n for n in list_models() if model_config(n)["arch"] == "srp"])
 def test_export_load_round_trip(name: str, tmp_path: Path) -> None:
     torch.manual_seed(0)
     model = create_model(name).eval()

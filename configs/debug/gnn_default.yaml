@@ -1,0 +1,13 @@
+# @package _global_
+# Shared by the GNN debug configs: tiny data (a few train-split buildings), no logger, and the
+# export goes inside the run folder so a debug run never touches checkpoints/.
+logger: null
+callbacks:
+  model_checkpoint: null
+data:
+  buildings: 2
+  val_buildings: 1
+  queries_per_building: 4
+export_dir: ${paths.output_dir}/export
+trainer:
+  max_epochs: 1

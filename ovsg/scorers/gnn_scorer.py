@@ -1,0 +1,131 @@
+"""The learned graph scorer ``gnn``: a torch-geometric model over the ``MatchTable`` (``ovsg.models.gnn``).
+
+Registered in ``SCORERS`` as "gnn", so ``GroundingConfig(method="gnn")`` selects it. The
+committed export ``checkpoints/gnn/gnn_base`` is loaded lazily, once per process (torch is
+imported only then); ``$OVSG_GNN_CHECKPOINT`` points at another export folder. The card must
+name the arch ``gnn`` and this feature version, else loading fails with what to do.
+"""
+
+from __future__ import annotations
+
+import logging
+import os
+import threading
+from dataclasses import asdict
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ovsg.grounding.config import GroundingConfig
+from ovsg.grounding.match_table import MatchTable, segment_argmax
+from ovsg.scorers.gnn_features import CAND_DIM, GROUP_DIM, PAIR_DIM, featurize
+from ovsg.scorers.graph_scorers import SCORERS, ScoredCandidates
+
+DEFAULT_CHECKPOINT = Path(__file__).resolve().parents[2] / "checkpoints" / "gnn" / "gnn_base"
+#: Bumped whenever ``gnn_features.featurize`` changes meaning; the card must carry the same.
+FEATURE_VERSION = 2
+
+#: Grounding settings that change what a MatchTable holds (the frame does not: distances stay distances).
+TABLE_SETTINGS = (
+    "spatial_scorer",
+    "relative_relations",
+    "candidate_margin",
+    "max_candidates",
+    "anchor_margin",
+    "neighbour_k",
+)
+
+log = logging.getLogger(__name__)
+_LOCK = threading.Lock()
+_MODELS: dict[str, Any] = {}
+_WARNED: set[tuple[str, str]] = set()
+
+
+def checkpoint_path() -> Path:
+    return Path(os.environ.get("OVSG_GNN_CHECKPOINT") or DEFAULT_CHECKPOINT)
+
+
+def load_gnn(path: str | Path | None = None) -> Any:
+    """The exported GNN scorer (cached per folder); clear errors for a missing or mismatched export."""
+    from ovsg.models import load, read_card, verify_card
+
+    folder = Path(path) if path is not None else checkpoint_path()
+    key = str(folder.resolve())
+    with _LOCK:
+        if key in _MODELS:
+            return _MODELS[key]
+        if not (folder / "model.safetensors").is_file() or not (folder / "config.json").is_file():
+            raise FileNotFoundError(
+                f"no GNN scorer checkpoint at {str(folder)!r} (it needs model.safetensors and config.json); "
+                "train one with `python train/gnn.py` or set OVSG_GNN_CHECKPOINT=<export folder>"
+            )
+        card = read_card(folder)
+        if card["arch"] != "gnn":
+            raise ValueError(f"checkpoint {folder}: arch {card['arch']!r}, the gnn scorer needs arch 'gnn'")
+        verify_card(
+            card,
+            {
+                "features.version": FEATURE_VERSION,
+                "model.pair_dim": PAIR_DIM,
+                "model.group_dim": GROUP_DIM,
+                "model.cand_dim": CAND_DIM,
+            },
+            folder,
+        )
+        model = load(folder)
+        model.grounding = dict(card.get("grounding") or {})  # type: ignore[attr-defined]
+        _MODELS[key] = model
+        return model
+
+
+def _check_settings(model: Any, cfg: GroundingConfig) -> None:
+    """Warn once per setting when tables are built differently from the training tables."""
+    trained = getattr(model, "grounding", {})
+    now = asdict(cfg)
+    for name in TABLE_SETTINGS:
+        if name in trained and name in now and trained[name] != now[name] and (name, str(now[name])) not in _WARNED:
+            _WARNED.add((name, str(now[name])))
+            log.warning(
+                "the gnn scorer was trained on tables with %s=%r, here %s=%r: its scores may be off "
+                "(retrain with python train/gnn.py data.spatial_scorer=... for another spatial scorer)",
+                name,
+                trained[name],
+                name,
+                now[name],
+            )
+
+
+def score_table(model: Any, table: MatchTable) -> tuple[np.ndarray, np.ndarray, Any]:
+    """Scores (C,) and pair attention logits (P,) of one table, with its features."""
+    import torch
+
+    f = featurize(table)
+    with torch.no_grad():
+        scores, attention = model(
+            torch.from_numpy(f.pair_x),
+            torch.from_numpy(f.pair_group),
+            torch.from_numpy(f.group_x),
+            torch.from_numpy(f.group_cand),
+            torch.from_numpy(f.cand_x),
+            torch.from_numpy(f.prior),
+        )
+    return scores.numpy().astype(np.float64), attention.numpy().astype(np.float64), f
+
+
+@SCORERS.register("gnn")
+def gnn(table: MatchTable, cfg: GroundingConfig) -> ScoredCandidates:
+    """Learned tau (``ovsg.models.gnn``); the explanation names each relation's highest-attention pair."""
+    model = load_gnn()
+    _check_settings(model, cfg)
+    scores, attention, _ = score_table(model, table)
+    c = len(table.candidates)
+    best_pair = []
+    offset = 0
+    for edge in table.edges:
+        p = len(edge.owner)
+        _, position = segment_argmax(np.asarray(edge.owner), attention[offset : offset + p], c)
+        best_pair.append(position)
+        offset += p
+    # a probability-like score in (0, 1] for the explanation: relative to the query's best
+    return ScoredCandidates(np.exp(scores - scores.max()) if c else scores, best_pair)

@@ -1,0 +1,119 @@
+"""GNNScorerLitModule: trains an ``ovsg`` GNNScorerModel (held as ``self.model``) listwise.
+
+Each query's candidates form one softmax; the loss is the cross-entropy of the generated
+target against its distractors (ListNet/softmax ranking loss). Validation reports top-1 and
+top-3 of the target among the candidates, per query kind, next to OVSG-L's (the prior alone)
+on the same tables, so a run shows at once whether the learned scorer beats the likelihood.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import lightning as L
+import torch
+from torch_geometric.utils import scatter
+
+from ovsg.models import create_model
+from ovsg.models.gnn import GNNScorerModel
+
+
+def listwise_loss(scores: torch.Tensor, query: torch.Tensor, label: torch.Tensor, n_queries: int) -> torch.Tensor:
+    """Mean over queries of -log softmax(scores of the query's candidates)[target].
+
+    Shapes: scores (C,), query (C,) in [0, Q), label (Q,) positions into scores -> ()
+    """
+    top = scatter(scores, query, dim=0, dim_size=n_queries, reduce="max").detach()  # (Q,)
+    z = torch.exp(scores - top[query])
+    log_norm = torch.log(scatter(z, query, dim=0, dim_size=n_queries, reduce="sum")) + top  # (Q,)
+    return (log_norm - scores[label]).mean()
+
+
+def target_rank(scores: torch.Tensor, query: torch.Tensor, label: torch.Tensor) -> torch.Tensor:
+    """0 when the target scores highest in its query; ties count against it. Shapes: (C,), (C,), (Q,) -> (Q,)"""
+    better = (scores >= scores[label][query]).float()  # (C,)
+    n = scatter(better, query, dim=0, dim_size=len(label), reduce="sum")
+    return n - 1.0
+
+
+class GNNScorerLitModule(L.LightningModule):
+    def __init__(
+        self,
+        preset: str = "gnn_base",
+        hidden: int | None = None,
+        layers: int | None = None,
+        rounds: int | None = None,
+        dropout: float | None = None,
+        drop_inputs: list[str] | None = None,
+        lr: float = 3e-3,
+        weight_decay: float = 0.05,
+        warmup: float = 0.05,
+        min_lr_ratio: float = 0.05,
+    ) -> None:
+        """Architecture = the preset (``ovsg/model_configs/<preset>.json``) with any non-null field overridden."""
+        super().__init__()
+        self.save_hyperparameters()
+        arch = dict(hidden=hidden, layers=layers, rounds=rounds, dropout=dropout)
+        overrides: dict[str, Any] = {k: v for k, v in arch.items() if v is not None}
+        if drop_inputs:
+            overrides["drop_inputs"] = tuple(drop_inputs)
+        self.model: GNNScorerModel = create_model(preset, **overrides)  # type: ignore[assignment]
+        self._val: list[dict[str, torch.Tensor]] = []
+
+    def _scores(self, batch: dict[str, torch.Tensor]) -> torch.Tensor:
+        scores, _ = self.model(
+            batch["pair_x"], batch["pair_group"], batch["group_x"], batch["group_cand"], batch["cand_x"], batch["prior"]
+        )
+        return scores
+
+    def training_step(self, batch: dict[str, torch.Tensor], batch_idx: int) -> torch.Tensor:
+        scores = self._scores(batch)
+        loss = listwise_loss(scores, batch["query"], batch["label"], len(batch["label"]))
+        self.log("train/loss", loss, prog_bar=True, batch_size=len(batch["label"]))
+        return loss
+
+    def validation_step(self, batch: dict[str, torch.Tensor], batch_idx: int) -> None:
+        scores = self._scores(batch)
+        q, y = batch["query"], batch["label"]
+        self._val.append(
+            {
+                "loss": listwise_loss(scores, q, y, len(y)) * len(y),
+                "rank": target_rank(scores, q, y),
+                "prior_rank": target_rank(batch["prior"], q, y),
+                "whole": batch["whole"],
+            }
+        )
+
+    def on_validation_epoch_end(self) -> None:
+        if not self._val:
+            return
+        rank = torch.cat([v["rank"] for v in self._val])
+        prior = torch.cat([v["prior_rank"] for v in self._val])
+        whole = torch.cat([v["whole"] for v in self._val])
+        self.log("val/loss", sum(v["loss"] for v in self._val) / len(rank))
+        self._val.clear()
+        for name, mask in (("all", torch.ones_like(whole)), ("whole", whole), ("object-only", ~whole)):
+            if mask.any():
+                for k in (1, 3):
+                    self.log(f"val/{name}/top{k}", 100.0 * (rank[mask] < k).float().mean(), prog_bar=k == 1)
+                    self.log(f"val/{name}/likelihood_top{k}", 100.0 * (prior[mask] < k).float().mean())
+
+    def configure_optimizers(self) -> dict[str, Any]:
+        hp = self.hparams
+        decay = [p for n, p in self.model.named_parameters() if p.ndim >= 2]
+        no_decay = [p for n, p in self.model.named_parameters() if p.ndim < 2]
+        optimizer = torch.optim.AdamW(
+            [{"params": decay, "weight_decay": hp.weight_decay}, {"params": no_decay, "weight_decay": 0.0}], lr=hp.lr
+        )
+        total = max(1, int(self.trainer.estimated_stepping_batches))
+        warm = max(1, int(hp.warmup * total))
+
+        def schedule(step: int) -> float:  # linear warm-up, then cosine down to min_lr_ratio
+            if step < warm:
+                return (step + 1) / warm
+            progress = min(1.0, (step - warm) / max(1, total - warm))
+            return hp.min_lr_ratio + (1 - hp.min_lr_ratio) * 0.5 * (1 + math.cos(math.pi * progress))
+
+        scheduler = torch.optim.lr_scheduler.LambdaLR(optimizer, schedule)
+        return {"optimizer": optimizer, "lr_scheduler": {"scheduler": scheduler, "interval": "step"}}
