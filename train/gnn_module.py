@@ -8,7 +8,6 @@ on the same tables, so a run shows at once whether the learned scorer beats the 
 
 from __future__ import annotations
 
-import math
 from typing import Any
 
 import lightning as L
@@ -17,6 +16,7 @@ from torch_geometric.utils import scatter
 
 from ovsg.models import create_model
 from ovsg.models.gnn import GNNScorerModel
+from train.optim import adamw_warmup_cosine
 
 
 def listwise_loss(scores: torch.Tensor, query: torch.Tensor, label: torch.Tensor, n_queries: int) -> torch.Tensor:
@@ -100,20 +100,4 @@ class GNNScorerLitModule(L.LightningModule):
                     self.log(f"val/{name}/likelihood_top{k}", 100.0 * (prior[mask] < k).float().mean())
 
     def configure_optimizers(self) -> dict[str, Any]:
-        hp = self.hparams
-        decay = [p for n, p in self.model.named_parameters() if p.ndim >= 2]
-        no_decay = [p for n, p in self.model.named_parameters() if p.ndim < 2]
-        optimizer = torch.optim.AdamW(
-            [{"params": decay, "weight_decay": hp.weight_decay}, {"params": no_decay, "weight_decay": 0.0}], lr=hp.lr
-        )
-        total = max(1, int(self.trainer.estimated_stepping_batches))
-        warm = max(1, int(hp.warmup * total))
-
-        def schedule(step: int) -> float:  # linear warm-up, then cosine down to min_lr_ratio
-            if step < warm:
-                return (step + 1) / warm
-            progress = min(1.0, (step - warm) / max(1, total - warm))
-            return hp.min_lr_ratio + (1 - hp.min_lr_ratio) * 0.5 * (1 + math.cos(math.pi * progress))
-
-        scheduler = torch.optim.lr_scheduler.LambdaLR(optimizer, schedule)
-        return {"optimizer": optimizer, "lr_scheduler": {"scheduler": scheduler, "interval": "step"}}
+        return adamw_warmup_cosine(self)

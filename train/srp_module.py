@@ -8,7 +8,6 @@ pair (the relations come from the rules, in the pair's frame). The pose goes thr
 
 from __future__ import annotations
 
-import math
 from typing import Any
 
 import lightning as L
@@ -18,6 +17,7 @@ import torch.nn.functional as F
 from ovsg.evaluation.srp_eval import binary_auroc
 from ovsg.models import create_model
 from ovsg.models.srp import SRPModel
+from train.optim import adamw_warmup_cosine
 
 
 def phrase_targets(relations: torch.Tensor, masks: torch.Tensor) -> torch.Tensor:
@@ -105,20 +105,4 @@ class SRPLitModule(L.LightningModule):
         self.log("val/auroc", binary_auroc(logits.numpy(), target.numpy().astype(bool)))
 
     def configure_optimizers(self) -> dict[str, Any]:
-        hp = self.hparams
-        decay = [p for n, p in self.model.named_parameters() if p.ndim >= 2]
-        no_decay = [p for n, p in self.model.named_parameters() if p.ndim < 2]
-        optimizer = torch.optim.AdamW(
-            [{"params": decay, "weight_decay": hp.weight_decay}, {"params": no_decay, "weight_decay": 0.0}], lr=hp.lr
-        )
-        total = max(1, int(self.trainer.estimated_stepping_batches))
-        warm = max(1, int(hp.warmup * total))
-
-        def schedule(step: int) -> float:  # linear warm-up, then cosine down to min_lr_ratio
-            if step < warm:
-                return (step + 1) / warm
-            progress = min(1.0, (step - warm) / max(1, total - warm))
-            return hp.min_lr_ratio + (1 - hp.min_lr_ratio) * 0.5 * (1 + math.cos(math.pi * progress))
-
-        scheduler = torch.optim.lr_scheduler.LambdaLR(optimizer, schedule)
-        return {"optimizer": optimizer, "lr_scheduler": {"scheduler": scheduler, "interval": "step"}}
+        return adamw_warmup_cosine(self)
