@@ -48,13 +48,10 @@ def train(cfg: DictConfig) -> dict[str, Any]:
     from ovsg.models import export
     from ovsg.scorers.gnn_scorer import FEATURE_VERSION
     from train.gnn_data import grounding_config, tables_fingerprint
-    from train.srp import _export_dir, _git_sha
+    from train.run import export_dir, git_sha, start_run
 
     started = time.perf_counter()
-    if cfg.seed is None:
-        raise ValueError("seed must be set (an integer): runs are reproducible by design")
-    L.seed_everything(cfg.seed, workers=True)
-    torch.set_num_threads(int(cfg.threads))
+    start_run(cfg)
 
     datamodule = instantiate(cfg.data)
     datamodule.setup("fit")
@@ -107,12 +104,12 @@ def train(cfg: DictConfig) -> dict[str, Any]:
             "lightning": L.__version__,
             "python": platform.python_version(),
         },
-        "git_sha": _git_sha(),
+        "git_sha": git_sha(),
         "metrics": metrics,
     }
     if cfg.export:
-        export(model, _export_dir(cfg), card)
-        log.info("exported to %s", _export_dir(cfg))
+        export(model, export_dir(cfg), card)
+        log.info("exported to %s", export_dir(cfg))
     log.info("val (train-split buildings held out): %s; %.0f s", metrics, total_s)
     metrics["total_seconds"] = round(total_s, 1)
     return metrics

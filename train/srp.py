@@ -19,7 +19,6 @@ from __future__ import annotations
 import logging
 import os
 import platform
-import subprocess
 import sys
 import time
 from dataclasses import asdict
@@ -53,12 +52,10 @@ def train(cfg: DictConfig) -> dict[str, Any]:
     from ovsg.evaluation.srp_eval import DEFAULT_PAIRS, evaluate_scorer, load_eval_pairs
     from ovsg.models import export
     from ovsg.spatial.srp_scorer import SRPScorer
+    from train.run import export_dir, git_sha, start_run
 
     started = time.perf_counter()
-    if cfg.seed is None:
-        raise ValueError("seed must be set (an integer): runs are reproducible by design")
-    L.seed_everything(cfg.seed, workers=True)
-    torch.set_num_threads(int(cfg.threads))
+    start_run(cfg)
     encoder_spec = _encoder_spec(cfg)
 
     datamodule = instantiate(cfg.data, encoder=encoder_spec)
@@ -139,7 +136,7 @@ def train(cfg: DictConfig) -> dict[str, Any]:
             "lightning": L.__version__,
             "python": platform.python_version(),
         },
-        git_sha=_git_sha(),
+        git_sha=git_sha(),
         metrics={
             **metrics,
             "heldout": {k: doc[k] for k in ("accuracy", "balanced_accuracy", "auroc", "per_relation", "per_frame")},
@@ -147,8 +144,8 @@ def train(cfg: DictConfig) -> dict[str, Any]:
         },
     )
     if cfg.export:
-        export(model, _export_dir(cfg), card)
-        log.info("exported to %s", _export_dir(cfg))
+        export(model, export_dir(cfg), card)
+        log.info("exported to %s", export_dir(cfg))
     log.info(
         "held-out phrasings: accuracy %.2f%% AUROC %.4f; training phrasings: accuracy %.2f%%; %.0f s",
         doc["accuracy"],
@@ -171,27 +168,6 @@ def _encoder_spec(cfg: DictConfig) -> dict[str, str]:
     spec = OmegaConf.to_container(cfg.encoder, resolve=True)
     assert isinstance(spec, dict)
     return {str(k): "" if v is None else str(v) for k, v in spec.items()}
-
-
-def _export_dir(cfg: DictConfig) -> Path:
-    """``export_dir``; in a multirun each job exports inside its own run folder, never over a shared one."""
-    from hydra.core.hydra_config import HydraConfig
-    from hydra.types import RunMode
-
-    if HydraConfig.initialized() and HydraConfig.get().mode == RunMode.MULTIRUN:
-        return Path(cfg.paths.output_dir) / "export"
-    return Path(cfg.export_dir)
-
-
-def _git_sha() -> str:
-    try:
-        sha = subprocess.run(["git", "rev-parse", "HEAD"], cwd=ROOT, capture_output=True, text=True, timeout=10)
-        dirty = subprocess.run(["git", "status", "--porcelain"], cwd=ROOT, capture_output=True, text=True, timeout=10)
-    except (OSError, subprocess.SubprocessError):
-        return "unknown"
-    if sha.returncode != 0:
-        return "unknown"
-    return sha.stdout.strip() + ("-dirty" if dirty.stdout.strip() else "")
 
 
 @hydra.main(version_base="1.3", config_path=str(ROOT / "configs"), config_name="srp")
