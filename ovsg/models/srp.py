@@ -1,7 +1,7 @@
 """Spatial Relationship Predictor (SRP): the likelihood that a relation phrase describes a pose pair.
 
 Reads top to bottom: the pose normalisation (the ONE function that training and
-inference share), an MLP block, the config, the model. A pose pair is two boxes,
+inference share), the config, the model (the MLP block is in layers.py). A pose pair is two boxes,
 subject and anchor, already expressed in the pair's reference frame (frames.py: x to
 the speaker's right, y away from the speaker, z up, metres). The pose encoder (an MLP,
 five layers as in the paper) and the projection of the phrase's text feature meet in a
@@ -18,6 +18,7 @@ import torch.nn.functional as F
 from torch import Tensor, nn
 
 from ovsg.models.factory import MODELS
+from ovsg.models.layers import MLP
 
 #: Centre, min and max of both boxes.
 POSE_DIM = 18
@@ -42,26 +43,6 @@ def normalise_pose(subject: Tensor, anchor: Tensor, scale: float) -> Tensor:
         lo, hi = box[:, :3] - origin, box[:, 3:] - origin  # (M, 3) each
         parts += [(lo + hi) / 2, lo, hi]
     return scale * torch.asinh(torch.cat(parts, dim=1) / scale)  # (M, 18), metres near the anchor
-
-
-class MLP(nn.Module):
-    """``layers`` linear layers with GELU between them (none after the last)."""
-
-    def __init__(self, d_in: int, d_hidden: int, d_out: int, layers: int, dropout: float = 0.0) -> None:
-        super().__init__()
-        dims = [d_in] + [d_hidden] * (layers - 1) + [d_out]
-        blocks: list[nn.Module] = []
-        for i in range(layers):
-            blocks.append(nn.Linear(dims[i], dims[i + 1]))
-            if i < layers - 1:
-                blocks.append(nn.GELU())
-                if dropout > 0:
-                    blocks.append(nn.Dropout(dropout))
-        self.net = nn.Sequential(*blocks)
-
-    def forward(self, x: Tensor) -> Tensor:
-        """Shapes: x: (..., d_in) -> (..., d_out)"""
-        return self.net(x)
 
 
 @dataclass(frozen=True)
