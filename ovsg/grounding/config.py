@@ -8,10 +8,14 @@ from typing import Literal
 from ovsg.spatial.frames import FrameName
 
 
+#: The graph scorers of ``ovsg.scorers.SCORERS`` that ship with ovsg.
+Method = Literal["likelihood", "jaccard", "simpson", "semantic", "gnn"]
+
+
 @dataclass(frozen=True)
 class GroundingConfig:
     #: Graph scorer: likelihood (OVSG-L), jaccard (OVSG-J), simpson (OVSG-S), semantic (no context), gnn (learned).
-    method: str = "likelihood"
+    method: Method = "likelihood"
     #: Spatial scorer for spatial relations: "rules" (geometric baseline) or a trained SRP.
     spatial_scorer: str = "rules"
     #: Frame for left/right/front/behind: world axes, or the anchor's own facing frame where known.
@@ -52,5 +56,3 @@ class GroundingConfig:
         if self.frame not in ("world", "anchor"):
             raise ValueError(f"GroundingConfig.frame must be 'world' or 'anchor', got {self.frame!r}")
 
-
-Method = Literal["likelihood", "jaccard", "simpson", "semantic", "gnn"]

@@ -158,10 +158,6 @@ def verify_card(card: dict[str, Any], expected: dict[str, Any], where: str | Pat
             )
 
 
-def num_parameters(model: nn.Module) -> int:
-    return sum(p.numel() for p in model.parameters())
-
-
 def state_dicts_close(a: nn.Module, b: nn.Module, atol: float = 0.0) -> bool:
     """Same keys and (all)close tensors; for tests and determinism checks."""
     sa, sb = a.state_dict(), b.state_dict()
