@@ -7,7 +7,6 @@ from typing import Literal
 
 from ovsg.spatial.frames import FrameName
 
-
 #: The graph scorers of ``ovsg.scorers.SCORERS`` that ship with ovsg.
 Method = Literal["likelihood", "jaccard", "simpson", "semantic", "gnn"]
 
@@ -55,4 +54,3 @@ class GroundingConfig:
                 raise ValueError(f"GroundingConfig.{name} must be >= 1, got {getattr(self, name)}")
         if self.frame not in ("world", "anchor"):
             raise ValueError(f"GroundingConfig.frame must be 'world' or 'anchor', got {self.frame!r}")
-
