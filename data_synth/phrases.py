@@ -11,13 +11,14 @@ combination of base relations, plus Gaussian noise on the unit feature (renormal
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from itertools import combinations
 
-import numpy as np
 import torch
 
 from ovsg.encoders.base import TextEncoder
+from ovsg.models.srp import PHRASE_SLOT, phrase_features
 from ovsg.spatial.phrases import PhraseTable
 
 #: Words whose removal keeps the meaning of every phrase in the tables.
@@ -86,7 +87,9 @@ class PhraseFeatures:
         encoder: TextEncoder,
         config: AugmentConfig | None = None,
         exclude: frozenset[str] = frozenset(),
+        templates: Sequence[str] = (PHRASE_SLOT,),
     ) -> None:
+        """``templates``: the SRP's ``phrase_templates``, so that training sees the features inference computes."""
         self.table = table
         self.config = config or AugmentConfig()
         phrases = table.texts()
@@ -96,8 +99,7 @@ class PhraseFeatures:
         #: every string the model is trained on: the phrases, then their variants
         self.texts = phrases + [v for vs in variants for v in vs]
         texts = self.texts
-        features = torch.from_numpy(np.asarray(encoder.encode(texts), dtype=np.float32))  # (P + V, D)
-        self.features = features
+        self.features = phrase_features(encoder, texts, templates)  # (P + V, D)
         self.n_phrases = len(phrases)
         self.n_variants = len(texts) - len(phrases)
         # variant rows of phrase p: offsets[p] .. offsets[p] + counts[p]

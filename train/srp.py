@@ -49,6 +49,7 @@ def train(cfg: DictConfig) -> dict[str, Any]:
     import ovsg
     from data_synth import DATA_SYNTH_VERSION
     from data_synth.pose_pairs import GENERATOR
+    from ovsg.encoders.base import create_encoder
     from ovsg.evaluation.srp_eval import DEFAULT_PAIRS, evaluate_scorer, load_eval_pairs
     from ovsg.models import export
     from ovsg.spatial.srp_scorer import SRPScorer
@@ -58,9 +59,12 @@ def train(cfg: DictConfig) -> dict[str, Any]:
     start_run(cfg)
     encoder_spec = _encoder_spec(cfg)
 
-    datamodule = instantiate(cfg.data, encoder=encoder_spec)
-    encoder = datamodule.encoder
+    encoder = create_encoder(encoder_spec["name"], **{k: v for k, v in encoder_spec.items() if k != "name"})
     module = instantiate(cfg.model, text_dim=encoder.dim)
+    # the phrase templates are the model's (its card), the data module encodes the phrases with them
+    datamodule = instantiate(
+        cfg.data, encoder=encoder_spec, phrase_templates=list(module.model.config.phrase_templates)
+    )
     callbacks = [instantiate(c) for c in (cfg.get("callbacks") or {}).values() if c is not None]
     loggers = [instantiate(c) for c in (cfg.get("logger") or {}).values() if c is not None]
     trainer = instantiate(cfg.trainer, callbacks=callbacks, logger=loggers or False)
@@ -82,6 +86,8 @@ def train(cfg: DictConfig) -> dict[str, Any]:
             "anchor's centre), every coordinate relative to the anchor's centre, "
             "then pose_scale * asinh(x / pose_scale)",
             "pose_scale": model.config.pose_scale,
+            "text": "ovsg.models.srp.phrase_features: the unit mean of the text encoder's features of the phrase "
+            "set in each of model.phrase_templates",
         },
         "text_encoder": {
             "name": encoder_spec["name"],

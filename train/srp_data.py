@@ -21,6 +21,7 @@ from data_synth.box_stats import load_box_stats
 from data_synth.phrases import AugmentConfig, PhraseFeatures
 from data_synth.pose_pairs import PosePairConfig, PosePairs, generate
 from ovsg.encoders.base import TextEncoder, create_encoder
+from ovsg.models.srp import PHRASE_SLOT
 from ovsg.spatial.phrases import HELDOUT_TABLE, TRAIN_TABLE, load_phrase_table
 
 log = logging.getLogger(__name__)
@@ -79,6 +80,7 @@ class SRPDataModule(L.LightningDataModule):
         generator: dict[str, Any] | None = None,
         augment: dict[str, Any] | None = None,
         encoder: dict[str, Any] | None = None,
+        phrase_templates: list[str] | None = None,
         seed: int = 0,
     ) -> None:
         """Plain values only (Hydra passes them); dataclass configs are built here, so unknown keys fail at once.
@@ -87,6 +89,7 @@ class SRPDataModule(L.LightningDataModule):
             generator: Fields of ``data_synth.pose_pairs.PosePairConfig`` (other than n_pairs, split).
             augment: Fields of ``data_synth.phrases.AugmentConfig``.
             encoder: ``{"name": <ENCODERS name>, <string options>...}``.
+            phrase_templates: The model's ``SRPConfig.phrase_templates``; None = the bare phrase.
         """
         super().__init__()
         self.save_hyperparameters(logger=False)
@@ -102,6 +105,7 @@ class SRPDataModule(L.LightningDataModule):
         self.val_config = PosePairConfig(n_pairs=n_val, split="train", **common)
         self.augment_config = AugmentConfig(**(augment or {}))
         self.encoder_spec = dict(encoder or {"name": "minilm"})
+        self.phrase_templates = tuple(phrase_templates or (PHRASE_SLOT,))
         self.table = load_phrase_table(phrase_table)
         self.heldout = load_phrase_table(heldout_table)
         self.train_set: PairBatches | None = None
@@ -121,7 +125,13 @@ class SRPDataModule(L.LightningDataModule):
         # independent streams: training pairs, validation pairs, phrase augmentation
         train_pairs = generate(cfg, np.random.default_rng([self.seed, 0]), stats)
         val_pairs = generate(self.val_config, np.random.default_rng([self.seed, 1]), stats)
-        phrases = PhraseFeatures(self.table, self.encoder, self.augment_config, exclude=frozenset(self.heldout.texts()))
+        phrases = PhraseFeatures(
+            self.table,
+            self.encoder,
+            self.augment_config,
+            exclude=frozenset(self.heldout.texts()),
+            templates=self.phrase_templates,
+        )
         log.info(
             "SRP data: %d train / %d val pairs, %d phrases + %d word-drop variants, %s",
             len(train_pairs),

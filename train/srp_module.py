@@ -42,6 +42,7 @@ class SRPLitModule(L.LightningModule):
         dropout: float | None = None,
         pose_scale: float | None = None,
         margin_outputs: int | None = None,
+        phrase_templates: list[str] | None = None,
         margin_weight: float = 0.5,
         margin_clip: float = 1.0,
         lr: float = 5e-3,
@@ -65,6 +66,7 @@ class SRPLitModule(L.LightningModule):
             dropout=dropout,
             pose_scale=pose_scale,
             margin_outputs=margin_outputs,
+            phrase_templates=phrase_templates,
         )
         overrides = {k: v for k, v in arch.items() if v is not None}
         self.model: SRPModel = create_model(preset, text_dim=text_dim, **overrides)  # type: ignore[assignment]

@@ -10,6 +10,8 @@ head_layers: null
 dropout: null
 pose_scale: null
 margin_outputs: null
+# sentences each phrase is set in before encoding, each with one {phrase} (the preset: four)
+phrase_templates: null
 # auxiliary regression of the base relations' margins (metres, clipped), added to the BCE
 margin_weight: 0.5
 margin_clip: 1.0

@@ -1,7 +1,7 @@
 """Spatial Relationship Predictor (SRP): the likelihood that a relation phrase describes a pose pair.
 
-Reads top to bottom: the pose normalisation (the ONE function that training and
-inference share), the config, the model (the MLP block is in layers.py). A pose pair is two boxes,
+Reads top to bottom: the pose normalisation and the phrase features (the two functions that
+training and inference share), the config, the model (the MLP block is in layers.py). A pose pair is two boxes,
 subject and anchor, already expressed in the pair's reference frame (frames.py: x to
 the speaker's right, y away from the speaker, z up, metres). The pose encoder (an MLP,
 five layers as in the paper) and the projection of the phrase's text feature meet in a
@@ -11,12 +11,15 @@ geometric rules (``train/srp.py``, ``data_synth/pose_pairs.py``).
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
+import numpy as np
 import torch
 import torch.nn.functional as F
 from torch import Tensor, nn
 
+from ovsg.encoders.base import TextEncoder
 from ovsg.models.factory import MODELS
 from ovsg.models.layers import MLP
 
@@ -45,6 +48,31 @@ def normalise_pose(subject: Tensor, anchor: Tensor, scale: float) -> Tensor:
     return scale * torch.asinh(torch.cat(parts, dim=1) / scale)  # (M, 18), metres near the anchor
 
 
+#: Where the phrase goes in a phrase template.
+PHRASE_SLOT = "{phrase}"
+
+
+def phrase_features(encoder: TextEncoder, phrases: Sequence[str], templates: Sequence[str]) -> Tensor:
+    """Unit text features of relation phrases: the mean feature of each phrase set in every template.
+
+    A sentence encoder places a bare fragment ("supported by", "just left of") by its surface
+    words; set in sentences ("the cup is supported by the table.") it is placed by what the
+    sentence means. Averaging a few differently built sentences (prompt ensembling, as CLIP
+    does with "a photo of a {}") cancels what any one sentence adds; keeping the bare phrase
+    among them keeps rare words ("leftward of") legible. The templates are part of the model's
+    config, so a checkpoint is always read with the sentences it was trained on.
+
+    Shapes: returns (len(phrases), encoder.dim) float32
+    """
+    phrases = list(phrases)
+    total = np.zeros((len(phrases), encoder.dim), dtype=np.float64)
+    for template in templates:
+        sentences = [template.replace(PHRASE_SLOT, p) for p in phrases]
+        total += np.asarray(encoder.encode(sentences), dtype=np.float64)
+    norms = np.linalg.norm(total, axis=1, keepdims=True)
+    return torch.from_numpy(total / np.maximum(norms, 1e-12)).float()
+
+
 @dataclass(frozen=True)
 class SRPConfig:
     #: D, the text encoder's feature size (MiniLM 384, CLIP ViT-B-32 512); must match the encoder.
@@ -66,8 +94,18 @@ class SRPConfig:
     #: Outputs of the auxiliary head that regresses the base relations' signed margins (metres) from the
     #: pose feature: a dense training signal for the pose encoder; 0 = no such head.
     margin_outputs: int = 9
+    #: Sentences a phrase is set in before encoding (``phrase_features``), each with one ``{phrase}``;
+    #: the default, the bare phrase, is how checkpoints without this field were trained.
+    phrase_templates: tuple[str, ...] = (PHRASE_SLOT,)
 
     def __post_init__(self) -> None:
+        templates = self.phrase_templates
+        if isinstance(templates, str) or not templates:
+            raise ValueError(f"SRPConfig.phrase_templates must be a non-empty list of strings, got {templates!r}")
+        object.__setattr__(self, "phrase_templates", tuple(templates))  # a JSON card gives a list
+        for template in self.phrase_templates:
+            if not isinstance(template, str) or template.count(PHRASE_SLOT) != 1:
+                raise ValueError(f"SRPConfig.phrase_templates: {template!r} must contain {PHRASE_SLOT} exactly once")
         if not (isinstance(self.margin_outputs, int) and self.margin_outputs >= 0):
             raise ValueError(f"SRPConfig.margin_outputs must be an integer >= 0, got {self.margin_outputs!r}")
         for name in ("text_dim", "hidden", "pose_layers", "text_layers", "head_hidden", "head_layers"):
@@ -120,6 +158,10 @@ class SRPModel(nn.Module):
         if self.margin_head is None:
             raise ValueError("this SRP has no margin head (margin_outputs=0)")
         return self.margin_head(self.pose_encoder(pose))
+
+    def phrase_features(self, encoder: TextEncoder, phrases: Sequence[str]) -> Tensor:
+        """``phrase_features`` with this model's templates. Shapes: returns (len(phrases), text_dim)"""
+        return phrase_features(encoder, phrases, self.config.phrase_templates)
 
     def encode_text(self, text: Tensor) -> Tensor:
         """Shapes: text: (P, D) unit text features -> (P, head_hidden), ready to fuse."""

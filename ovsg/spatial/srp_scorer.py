@@ -136,7 +136,7 @@ class SRPScorer(SpatialScorer):
             subject: (M, 6), anchor: (M, 6) -> (M, len(phrases))
         """
         subject, anchor = _pairs(subject, anchor)
-        self.encoder.encode([canonical_phrase(p) for p in phrases if canonical_phrase(p)])  # one batch, cached
+        self._cache_text_features(phrases)  # one encoder batch
         out = np.zeros((len(subject), len(phrases)))
         with self._torch() as torch:
             text = torch.cat([self._text_feature(p) for p in phrases])  # (P, Hh)
@@ -150,16 +150,23 @@ class SRPScorer(SpatialScorer):
 
     def _text_feature(self, phrase: str) -> Any:
         """The phrase's projected text feature, cached. Shapes: returns (1, head_hidden)"""
-        import torch
-
         key = canonical_phrase(phrase)
         if not key:
             raise ValueError("the SRP scorer needs a non-empty spatial phrase")
-        if key not in self._text_cache:
-            with torch.inference_mode():
-                x = torch.from_numpy(np.asarray(self.encoder.encode([key]), dtype=np.float32))
-                self._text_cache[key] = self.model.encode_text(x)
+        self._cache_text_features([key])
         return self._text_cache[key]
+
+    def _cache_text_features(self, phrases: list[str]) -> None:
+        """Encode (through the model's phrase templates) and project the phrases not yet cached, in one batch."""
+        import torch
+
+        new = sorted({canonical_phrase(p) for p in phrases} - set(self._text_cache) - {""})
+        if not new:
+            return
+        with torch.inference_mode():
+            projected = self.model.encode_text(self.model.phrase_features(self.encoder, new))  # (n, Hh)
+        for key, row in zip(new, projected):
+            self._text_cache[key] = row[None, :]
 
 
 def check_card(card: dict[str, Any], encoder: TextEncoder, where: str | Path) -> None:

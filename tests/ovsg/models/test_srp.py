@@ -6,6 +6,7 @@ import json
 from dataclasses import asdict
 from pathlib import Path
 
+import numpy as np
 import pytest
 import torch
 
@@ -23,7 +24,7 @@ from ovsg.models import (
     read_card,
     verify_card,
 )
-from ovsg.models.srp import POSE_DIM
+from ovsg.models.srp import PHRASE_SLOT, POSE_DIM, phrase_features
 
 
 def boxes(*rows: tuple[float, ...]) -> torch.Tensor:
@@ -94,6 +95,39 @@ def test_config_validation() -> None:
         SRPConfig(hidden=0)
 
 
+def test_phrase_template_validation() -> None:
+    for bad in ([], "the cup is {phrase} the table.", ["no slot here"], ["{phrase} and {phrase}"]):
+        with pytest.raises(ValueError, match="phrase_templates"):
+            SRPConfig(phrase_templates=bad)  # type: ignore[arg-type]
+    assert SRPConfig(phrase_templates=["a {phrase} b"]).phrase_templates == ("a {phrase} b",)
+
+
+class WordEncoder:
+    """A deterministic stand-in: a sentence's feature is the normalised sum of fixed per-word vectors."""
+
+    encoder_id, dim = "words", 16
+
+    def encode(self, texts: list[str]) -> np.ndarray:
+        out = np.zeros((len(texts), self.dim))
+        for i, text in enumerate(texts):
+            for word in text.split():
+                out[i] += np.random.default_rng(sum(map(ord, word))).normal(size=self.dim)
+        return out / np.linalg.norm(out, axis=1, keepdims=True)
+
+
+def test_phrase_features_average_the_templates() -> None:
+    encoder = WordEncoder()
+    bare = phrase_features(encoder, ["left of", "on"], [PHRASE_SLOT])
+    torch.testing.assert_close(bare, torch.from_numpy(encoder.encode(["left of", "on"])).float())
+    templates = ["the cup is {phrase} the table.", "an object {phrase} another object."]
+    got = phrase_features(encoder, ["left of", "on"], templates)
+    sentences = [encoder.encode([t.replace(PHRASE_SLOT, p) for t in templates]).sum(0) for p in ("left of", "on")]
+    want = torch.from_numpy(np.stack([v / np.linalg.norm(v) for v in sentences])).float()
+    torch.testing.assert_close(got, want)
+    model = SRPModel(SRPConfig(text_dim=16, hidden=8, head_hidden=8, phrase_templates=tuple(templates)))
+    torch.testing.assert_close(model.phrase_features(encoder, ["left of", "on"]), want)
+
+
 def test_registry_and_presets() -> None:
     assert MODELS.get("srp") is SRPModel
     assert "srp_base" in list_models()
@@ -122,8 +156,10 @@ def test_export_load_round_trip(name: str, tmp_path: Path) -> None:
     folder = export(model, tmp_path / name, {"experiment": "test", "metrics": {"accuracy": 1.0}})
     assert (folder / "model.safetensors").is_file()
     card = read_card(folder)
-    assert card["arch"] == "srp" and card["format_version"] == 1 and card["model"] == asdict(model.config)
+    assert card["arch"] == "srp" and card["format_version"] == 1
+    assert card["model"] == json.loads(json.dumps(asdict(model.config)))
     loaded = load(folder)
+    assert loaded.config == model.config  # the phrase templates come back as a tuple
     pose = torch.randn(7, POSE_DIM)
     text = torch.nn.functional.normalize(torch.randn(3, model.config.text_dim), dim=1)
     with torch.no_grad():

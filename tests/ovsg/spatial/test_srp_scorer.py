@@ -136,6 +136,22 @@ def test_tiny_checkpoint_loads(tiny_checkpoint: Path) -> None:
     assert scorer.score("near", TABLE, CUP_ON_TABLE).shape == (1,)
 
 
+def test_scoring_reads_phrases_through_the_models_templates(tiny_checkpoint: Path, encoders) -> None:
+    """Inference computes the text feature training computed: the phrase set in the card's templates."""
+    import torch
+
+    scorer = SRPScorer(tiny_checkpoint)
+    model = scorer.model
+    assert len(model.config.phrase_templates) > 1  # the preset's, recorded in the card
+    with torch.no_grad():
+        text = model.encode_text(model.phrase_features(encoders.object, ["just left of"]))
+        pose = model.pose_from_boxes(torch.from_numpy(CHAIR_LEFT), torch.from_numpy(TABLE)).float()
+        want = torch.sigmoid(model.fuse(model.encode_pose(pose), text)).numpy()
+    np.testing.assert_allclose(scorer.score("Just  LEFT of", CHAIR_LEFT, TABLE), want, rtol=1e-5)
+    grid = scorer.score_grid(["just left of", "near"], CHAIR_LEFT, TABLE)
+    np.testing.assert_allclose(grid[:, 0], want, rtol=1e-5)
+
+
 @pytest.mark.parametrize(
     "changes,message",
     [
