@@ -76,10 +76,15 @@ SPATIAL: tuple[SpatialEntry, ...] = (
     _sp("to|on|at|towards|toward the? far|very|immediate? right hand? side|part|end|edge|corner?", alone="rightmost"),
     _sp(f"left {_SIDE} of|from"),
     _sp(f"right {_SIDE} of|from"),
-    # combined corners: "at the front left corner of"
+    # combined corners, either order: "at the front left corner of", "at the left front corner of"
     _sp("at|on|in|to the? front|back|rear left|right corner|side|part? of"),
+    _sp("at|on|in|to the? left|right front|back|rear corner|side|part? of"),
+    # two directions joined: "in front of and to the left of", "behind and to the right of"
+    _sp("in front|back of? and to|on|at the? left|right hand? side? of"),
+    _sp("behind and to|on|at the? left|right hand? side? of"),
     # front / behind
     _sp("in|at|on|to the? front of"),
+    _sp("in|at|on|to the? front side|part|end|edge|face of"),
     _sp("in|at the front", alone="frontmost"),
     _sp("in back of"),
     _sp("behind"),

@@ -115,6 +115,22 @@ CASES = [
         "target @ white pillow; white pillow -- on -- bed; white pillow -- closest to [superlative] -- wall",
     ),
     ("the shelf holding books and plants", "target @ shelf; book -- on -- shelf; plant -- on -- shelf"),
+    # two directions in one relation, and corners or sides named before "of"
+    (
+        "the chair in front of and to the right of the backpack",
+        "target @ chair; chair -- in front of and to the right of -- backpack",
+    ),
+    ("the chair behind and to the left of the desk", "target @ chair; chair -- behind and to the left of -- desk"),
+    ("the lamp in front and to the left of the sofa", "target @ lamp; lamp -- in front and to the left of -- sofa"),
+    (
+        "the trash can at the right front corner of the fire alarm",
+        "target @ trash can; trash can -- at the right front corner of -- fire alarm",
+    ),
+    ("the picture on the front side of the bed", "target @ picture; picture -- on the front side of -- bed"),
+    (
+        "the cup in front of the kettle and to the right of the mug",
+        "target @ cup; cup -- in front of -- kettle; cup -- right of -- mug",
+    ),
     # "one" stands for the kind named before it
     ("Among the chairs, the one closest to the door", "target @ chair; chair -- closest to [superlative] -- door"),
     ("of all the pillows, the smallest one", "target @ pillow; pillow -- smallest [superlative]"),
