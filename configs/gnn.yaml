@@ -16,15 +16,15 @@ defaults:
   # debugging: debug=gnn_fdr (one batch end to end), debug=gnn_limit
   - debug: null
 
-# experiment name: the export goes to checkpoints/gnn/<name>/
+# experiment name: the export goes to checkpoints/gnn/<name>.safetensors (+ <name>.json)
 name: gnn_base
 tags: [gnn]
 # never null: data, initialisation and batch order all follow from it
 seed: 0
 # torch intra-op threads (the model is tiny: one thread)
 threads: 1
-# write model.safetensors + config.json to export_dir at the end
+# write <name>.safetensors + its <name>.json card to export_path at the end
 export: true
-export_dir: ${paths.checkpoint_dir}/gnn/${name}
+export_path: ${paths.checkpoint_dir}/gnn/${name}.safetensors
 # what a Hydra sweeper maximises (train/gnn.py's main returns it)
 optimized_metric: val/whole/top1

@@ -17,7 +17,7 @@ defaults:
   # debugging: debug=fdr (one batch end to end)
   - debug: null
 
-# experiment name: the export goes to checkpoints/srp/<name>/
+# experiment name: the export goes to checkpoints/srp/<name>.safetensors (+ <name>.json)
 name: srp_base
 tags: [srp]
 # never null: data, augmentation, initialisation and batch order all follow from it
@@ -25,9 +25,9 @@ seed: 0
 # torch intra-op threads: the model's matrices are small, and on a shared 2-core machine one thread
 # was faster than two (measured 52 vs 80 ms a step); threads=2 uses both cores
 threads: 1
-# write model.safetensors + config.json to export_dir at the end
+# write <name>.safetensors + its <name>.json card to export_path at the end
 export: true
-export_dir: ${paths.checkpoint_dir}/srp/${name}
+export_path: ${paths.checkpoint_dir}/srp/${name}.safetensors
 # what a Hydra sweeper maximises (train/srp.py's main returns it)
 optimized_metric: heldout/acc
 eval:

@@ -3,7 +3,7 @@
 ``train(cfg)`` does the work and returns its metrics; ``main`` is the thin Hydra shell.
 With no arguments this precomputes MatchTables of emulated queries on ScanNet TRAIN scans
 (``train/gnn_data.py``; cached under ``outputs/gnn/cache``), fits ``gnn_base`` listwise on
-1 CPU thread, and exports ``checkpoints/gnn/gnn_base/{model.safetensors,config.json}``, which
+1 CPU thread, and exports ``checkpoints/gnn/gnn_base.safetensors`` and its ``gnn_base.json`` card, which
 ``ovsg`` loads as ``--method gnn``. Lightning's ``.ckpt`` files stay in the Hydra run folder.
 
 Examples:
@@ -48,7 +48,7 @@ def train(cfg: DictConfig) -> dict[str, Any]:
     from ovsg.models import export
     from ovsg.scorers.gnn_scorer import FEATURE_VERSION
     from train.gnn_data import grounding_config, tables_fingerprint
-    from train.run import export_dir, git_sha, start_run
+    from train.run import export_path, git_sha, start_run
 
     started = time.perf_counter()
     start_run(cfg)
@@ -108,8 +108,7 @@ def train(cfg: DictConfig) -> dict[str, Any]:
         "metrics": metrics,
     }
     if cfg.export:
-        export(model, export_dir(cfg), card)
-        log.info("exported to %s", export_dir(cfg))
+        log.info("exported to %s", export(model, export_path(cfg), card))
     log.info("val (train-split buildings held out): %s; %.0f s", metrics, total_s)
     metrics["total_seconds"] = round(total_s, 1)
     return metrics

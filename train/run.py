@@ -1,4 +1,4 @@
-"""What every training entry point here does the same way: seeding, threads, export folder, git SHA."""
+"""What every training entry point here does the same way: seeding, threads, export path, git SHA."""
 
 from __future__ import annotations
 
@@ -21,14 +21,15 @@ def start_run(cfg: DictConfig) -> None:
     torch.set_num_threads(int(cfg.threads))
 
 
-def export_dir(cfg: DictConfig) -> Path:
-    """``export_dir``; in a multirun each job exports inside its own run folder, never over a shared one."""
+def export_path(cfg: DictConfig) -> Path:
+    """``export_path`` (``<name>.safetensors``, the card beside it); in a multirun each job exports inside
+    its own run folder, never over a shared one."""
     from hydra.core.hydra_config import HydraConfig
     from hydra.types import RunMode
 
     if HydraConfig.initialized() and HydraConfig.get().mode == RunMode.MULTIRUN:
-        return Path(cfg.paths.output_dir) / "export"
-    return Path(cfg.export_dir)
+        return Path(cfg.paths.output_dir) / f"{cfg.name}.safetensors"
+    return Path(cfg.export_path)
 
 
 def git_sha() -> str:

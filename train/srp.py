@@ -3,7 +3,7 @@
 ``train(cfg)`` does the work and returns its metrics; ``main`` is the thin Hydra shell.
 With no arguments this trains the default ``srp_base`` on 2 CPU threads, evaluates it on
 the packaged held-out pose pairs with the held-out phrasings, and exports
-``checkpoints/srp/srp_base/{model.safetensors,config.json}``. Lightning's resumable
+``checkpoints/srp/srp_base.safetensors`` and its card ``srp_base.json``. Lightning's resumable
 ``.ckpt`` files stay in the Hydra run folder (``outputs/``).
 
 Examples:
@@ -53,7 +53,7 @@ def train(cfg: DictConfig) -> dict[str, Any]:
     from ovsg.evaluation.srp_eval import DEFAULT_PAIRS, evaluate_scorer, load_eval_pairs
     from ovsg.models import export
     from ovsg.spatial.srp_scorer import SRPScorer
-    from train.run import export_dir, git_sha, start_run
+    from train.run import export_path, git_sha, start_run
 
     started = time.perf_counter()
     start_run(cfg)
@@ -150,8 +150,7 @@ def train(cfg: DictConfig) -> dict[str, Any]:
         },
     )
     if cfg.export:
-        export(model, export_dir(cfg), card)
-        log.info("exported to %s", export_dir(cfg))
+        log.info("exported to %s", export(model, export_path(cfg), card))
     log.info(
         "held-out phrasings: accuracy %.2f%% AUROC %.4f; training phrasings: accuracy %.2f%%; %.0f s",
         doc["accuracy"],

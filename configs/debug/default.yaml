@@ -9,6 +9,6 @@ data:
   n_val: 512
 eval:
   limit: 512
-export_dir: ${paths.output_dir}/export
+export_path: ${paths.output_dir}/${name}.safetensors
 trainer:
   max_epochs: 1

@@ -8,6 +8,6 @@ data:
   buildings: 2
   val_buildings: 1
   queries_per_building: 4
-export_dir: ${paths.output_dir}/export
+export_path: ${paths.output_dir}/${name}.safetensors
 trainer:
   max_epochs: 1

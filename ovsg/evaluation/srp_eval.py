@@ -194,7 +194,12 @@ def _manifest_summary(manifest: dict[str, Any]) -> dict[str, Any]:
 # --------------------------------------------------------------------------- CLI hooks
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Arguments of ``ovsg eval srp``."""
-    parser.add_argument("--checkpoint", default=None, help="SRP export folder (default: checkpoints/srp/srp_base)")
+    parser.add_argument(
+        "--checkpoint",
+        default=None,
+        help="SRP checkpoint: <name>.safetensors, its <name>.json card beside it "
+        "(default: checkpoints/srp/srp_base.safetensors)",
+    )
     parser.add_argument(
         "--pairs", default=None, help="evaluation pose pairs folder (default: the packaged ovsg/data/srp_eval_v1)"
     )

@@ -8,6 +8,7 @@ from __future__ import annotations
 from ovsg.models.factory import (
     MODELS,
     add_model_config,
+    checkpoint_files,
     create_model,
     export,
     list_models,
@@ -26,6 +27,7 @@ __all__ = [
     "SRPConfig",
     "SRPModel",
     "add_model_config",
+    "checkpoint_files",
     "create_model",
     "export",
     "list_models",

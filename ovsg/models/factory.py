@@ -1,11 +1,12 @@
-"""Model registry, presets, and the export format (``model.safetensors`` + ``config.json`` card).
+"""Model registry, presets, and the export format (``<name>.safetensors`` + ``<name>.json`` card).
 
 An architecture registers its ``nn.Module`` class in ``MODELS`` under its ``arch`` name;
 the class carries its frozen config dataclass as ``config_class``. A preset is a JSON
 file in ``ovsg/model_configs/`` with an explicit ``"arch"`` key and config fields.
-An export is a folder: the weights (safetensors, no pickle) and a card holding the arch,
-the full model config and whatever the trainer adds (encoder ids, phrase-table hash,
-data version, seed, metrics); ``load`` rebuilds the model from the card alone.
+An export is two files side by side: the weights (``<name>.safetensors``, no pickle) and a
+card (``<name>.json``) holding the arch, the full model config and whatever the trainer adds
+(encoder ids, phrase-table hash, data version, seed, metrics); ``load`` rebuilds the model
+from the card alone. A checkpoint is named by either file or by the path without a suffix.
 """
 
 from __future__ import annotations
@@ -27,8 +28,8 @@ MODELS: Registry[type[nn.Module]] = Registry("model architecture")
 CONFIG_DIR = Path(__file__).resolve().parent.parent / "model_configs"
 #: Version of the export layout; bumped when the card's meaning changes.
 FORMAT_VERSION = 1
-WEIGHTS_FILE = "model.safetensors"
-CARD_FILE = "config.json"
+WEIGHTS_SUFFIX = ".safetensors"
+CARD_SUFFIX = ".json"
 
 #: normalised preset name -> (file stem, preset document)
 _PRESETS: dict[str, tuple[str, dict[str, Any]]] = {}
@@ -87,8 +88,21 @@ def create_model(name: str, **overrides: Any) -> nn.Module:
     return MODELS.get(arch)(build_config(arch, values))
 
 
+def checkpoint_files(path: str | Path) -> tuple[Path, Path]:
+    """(weights, card) of a checkpoint named by its ``.safetensors``, its ``.json`` or the path without suffix."""
+    p = Path(path)
+    if p.is_dir():
+        raise ValueError(
+            f"{str(p)!r} is a folder; an ovsg checkpoint is a <name>{WEIGHTS_SUFFIX} file with its "
+            f"<name>{CARD_SUFFIX} card beside it (e.g. checkpoints/srp/srp_base{WEIGHTS_SUFFIX})"
+        )
+    if p.suffix in (WEIGHTS_SUFFIX, CARD_SUFFIX):
+        p = p.with_suffix("")
+    return p.with_name(p.name + WEIGHTS_SUFFIX), p.with_name(p.name + CARD_SUFFIX)
+
+
 def export(model: nn.Module, path: str | Path, card: dict[str, Any] | None = None) -> Path:
-    """Write ``model.safetensors`` and the ``config.json`` card to the folder ``path``.
+    """Write ``<name>.safetensors`` and its ``<name>.json`` card (``path`` names either); returns the weights path.
 
     ``format_version``, ``arch`` and ``model`` (the full config) are taken from the model,
     so they cannot disagree with the weights; ``card`` adds the rest (JSON values only).
@@ -101,24 +115,23 @@ def export(model: nn.Module, path: str | Path, card: dict[str, Any] | None = Non
     reserved = {"format_version", "arch", "model"} & set(card or {})
     if reserved:
         raise ValueError(f"the card may not set {', '.join(sorted(reserved))}; export takes them from the model")
-    folder = Path(path)
-    folder.mkdir(parents=True, exist_ok=True)
+    weights, card_file = checkpoint_files(path)
+    weights.parent.mkdir(parents=True, exist_ok=True)
     doc = {"format_version": FORMAT_VERSION, "arch": arch, "model": asdict(model.config), **(card or {})}
     text = json.dumps(doc, indent=2, sort_keys=False) + "\n"  # fails early on a non-JSON value
-    save_model(model, str(folder / WEIGHTS_FILE), metadata={"format": "pt", "arch": arch})
-    (folder / CARD_FILE).write_text(text, encoding="utf-8")
-    log.info("exported %s to %s", arch, folder)
-    return folder
+    save_model(model, str(weights), metadata={"format": "pt", "arch": arch})
+    card_file.write_text(text, encoding="utf-8")
+    log.info("exported %s to %s", arch, weights)
+    return weights
 
 
 def read_card(path: str | Path) -> dict[str, Any]:
-    """The ``config.json`` card of an export folder, checked for format version and architecture."""
-    folder = Path(path)
-    card_file = folder / CARD_FILE
-    if not card_file.is_file() or not (folder / WEIGHTS_FILE).is_file():
+    """The card of a checkpoint, checked for format version and architecture."""
+    weights, card_file = checkpoint_files(path)
+    if not card_file.is_file() or not weights.is_file():
         raise FileNotFoundError(
-            f"{str(folder)!r} is not an ovsg export: it needs {WEIGHTS_FILE} and {CARD_FILE} "
-            "(written by ovsg.models.export, e.g. at the end of `python train/srp.py`)"
+            f"{str(path)!r} is not an ovsg checkpoint: it needs {weights.name} and its card {card_file.name} "
+            "side by side (written by ovsg.models.export, e.g. at the end of `python train/srp.py`)"
         )
     card = json.loads(card_file.read_text(encoding="utf-8"))
     version = card.get("format_version")
@@ -133,15 +146,13 @@ def load(path: str | Path) -> nn.Module:
     """Rebuild an exported model from its card and load its weights strictly (eval mode, CPU)."""
     from safetensors.torch import load_model
 
-    folder = Path(path)
-    card = read_card(folder)
+    card = read_card(path)
+    weights, _ = checkpoint_files(path)
     model = MODELS.get(card["arch"])(build_config(card["arch"], dict(card["model"])))
     try:
-        load_model(model, str(folder / WEIGHTS_FILE), strict=True, device="cpu")
+        load_model(model, str(weights), strict=True, device="cpu")
     except RuntimeError as err:
-        raise ValueError(
-            f"{folder / WEIGHTS_FILE} does not match the {card['arch']} model its card describes: {err}"
-        ) from err
+        raise ValueError(f"{weights} does not match the {card['arch']} model its card describes: {err}") from err
     return model.eval()
 
 

@@ -1,8 +1,8 @@
 """The learned graph scorer ``gnn``: a torch-geometric model over the ``MatchTable`` (``ovsg.models.gnn``).
 
 Registered in ``SCORERS`` as "gnn", so ``GroundingConfig(method="gnn")`` selects it. The
-committed export ``checkpoints/gnn/gnn_base`` is loaded lazily, once per process (torch is
-imported only then); ``$OVSG_GNN_CHECKPOINT`` points at another export folder. The card must
+committed export ``checkpoints/gnn/gnn_base.safetensors`` is loaded lazily, once per process (torch
+is imported only then); ``$OVSG_GNN_CHECKPOINT`` points at another export. The card must
 name the arch ``gnn`` and this feature version, else loading fails with what to do.
 """
 
@@ -22,7 +22,7 @@ from ovsg.grounding.match_table import MatchTable, segment_argmax
 from ovsg.scorers.gnn_features import CAND_DIM, GROUP_DIM, PAIR_DIM, featurize
 from ovsg.scorers.graph_scorers import SCORERS, ScoredCandidates
 
-DEFAULT_CHECKPOINT = Path(__file__).resolve().parents[2] / "checkpoints" / "gnn" / "gnn_base"
+DEFAULT_CHECKPOINT = Path(__file__).resolve().parents[2] / "checkpoints" / "gnn" / "gnn_base.safetensors"
 #: Bumped whenever ``gnn_features.featurize`` changes meaning; the card must carry the same.
 FEATURE_VERSION = 2
 
@@ -47,22 +47,23 @@ def checkpoint_path() -> Path:
 
 
 def load_gnn(path: str | Path | None = None) -> Any:
-    """The exported GNN scorer (cached per folder); clear errors for a missing or mismatched export."""
-    from ovsg.models import load, read_card, verify_card
+    """The exported GNN scorer (cached per checkpoint); clear errors for a missing or mismatched export."""
+    from ovsg.models import checkpoint_files, load, read_card, verify_card
 
-    folder = Path(path) if path is not None else checkpoint_path()
-    key = str(folder.resolve())
+    weights, card_file = checkpoint_files(path if path is not None else checkpoint_path())
+    key = str(weights.resolve())
     with _LOCK:
         if key in _MODELS:
             return _MODELS[key]
-        if not (folder / "model.safetensors").is_file() or not (folder / "config.json").is_file():
+        if not (weights.is_file() and card_file.is_file()):
             raise FileNotFoundError(
-                f"no GNN scorer checkpoint at {str(folder)!r} (it needs model.safetensors and config.json); "
-                "train one with `python train/gnn.py` or set OVSG_GNN_CHECKPOINT=<export folder>"
+                f"no GNN scorer checkpoint at {str(weights)!r} "
+                f"(it needs {weights.name} and its card {card_file.name}); "
+                "train one with `python train/gnn.py` or set OVSG_GNN_CHECKPOINT=<name>.safetensors"
             )
-        card = read_card(folder)
+        card = read_card(weights)
         if card["arch"] != "gnn":
-            raise ValueError(f"checkpoint {folder}: arch {card['arch']!r}, the gnn scorer needs arch 'gnn'")
+            raise ValueError(f"checkpoint {weights}: arch {card['arch']!r}, the gnn scorer needs arch 'gnn'")
         verify_card(
             card,
             {
@@ -71,9 +72,9 @@ def load_gnn(path: str | Path | None = None) -> Any:
                 "model.group_dim": GROUP_DIM,
                 "model.cand_dim": CAND_DIM,
             },
-            folder,
+            weights,
         )
-        model = load(folder)
+        model = load(weights)
         model.grounding = dict(card.get("grounding") or {})  # type: ignore[attr-defined]
         _MODELS[key] = model
         return model

@@ -1,6 +1,6 @@
 """The trained Spatial Relationship Predictor behind the ``SpatialScorer`` interface.
 
-``SRPScorer()`` loads the committed default checkpoint (``checkpoints/srp/srp_base``),
+``SRPScorer()`` loads the committed default checkpoint (``checkpoints/srp/srp_base.safetensors``),
 builds the text encoder its card names, and refuses a checkpoint whose encoder,
 feature dimension or phrase table differ from what this installation has. A phrase
 is encoded once and cached; a batch of pose pairs is one forward pass. torch is
@@ -23,8 +23,8 @@ from ovsg.spatial.scorer import SPATIAL_SCORERS, SpatialScorer
 
 log = logging.getLogger(__name__)
 
-#: The exported default SRP (model.safetensors + config.json), committed with the repository.
-DEFAULT_CHECKPOINT = Path(__file__).resolve().parents[2] / "checkpoints" / "srp" / "srp_base"
+#: The exported default SRP (srp_base.safetensors + its srp_base.json card), committed with the repository.
+DEFAULT_CHECKPOINT = Path(__file__).resolve().parents[2] / "checkpoints" / "srp" / "srp_base.safetensors"
 
 
 def canonical_phrase(phrase: str) -> str:
@@ -47,29 +47,29 @@ class SRPScorer(SpatialScorer):
         """Load an exported SRP and the encoder its card names.
 
         Args:
-            checkpoint: An export folder (``model.safetensors`` + ``config.json``).
+            checkpoint: An export: ``<name>.safetensors`` (or its ``<name>.json`` card, or the path without suffix).
             encoder_options: Overrides of the card's encoder options, e.g. where a CLIP
                 checkpoint lives on this machine; the encoder id must still match the card.
             threads: torch threads while scoring (restored afterwards); None keeps the process
                 setting. The SRP's matrices are small: one thread scored a 2,080-pair batch as
                 fast as two on an idle 2-core machine (14 ms) and 13x faster on a busy one.
         """
-        from ovsg.models import load, read_card
+        from ovsg.models import checkpoint_files, load, read_card
 
-        folder = Path(checkpoint)
-        if not (folder / "config.json").is_file():
+        weights, card_file = checkpoint_files(checkpoint)
+        if not (weights.is_file() and card_file.is_file()):
             raise FileNotFoundError(
-                f"no SRP checkpoint at {str(folder)!r} (it needs model.safetensors and config.json); "
-                "train one with `python train/srp.py` or pass checkpoint=<export folder>"
+                f"no SRP checkpoint at {str(checkpoint)!r} (it needs {weights.name} and its card {card_file.name}); "
+                "train one with `python train/srp.py` or pass checkpoint=<name>.safetensors"
             )
-        card = read_card(folder)
+        card = read_card(weights)
         spec = card.get("text_encoder") or {}
         if "name" not in spec:
-            raise ValueError(f"checkpoint {folder}: its card names no text_encoder")
+            raise ValueError(f"checkpoint {weights}: its card names no text_encoder")
         options = {**spec.get("options", {}), **(encoder_options or {})}
         encoder = create_encoder(spec["name"], **{k: str(v) for k, v in options.items()})
-        check_card(card, encoder, folder)
-        self._setup(load(folder), encoder, card, folder, threads)
+        check_card(card, encoder, weights)
+        self._setup(load(weights), encoder, card, weights, threads)
 
     @classmethod
     def from_model(
@@ -81,14 +81,14 @@ class SRPScorer(SpatialScorer):
         return scorer
 
     def _setup(
-        self, model: Any, encoder: TextEncoder, card: dict[str, Any], folder: Path | None, threads: int | None
+        self, model: Any, encoder: TextEncoder, card: dict[str, Any], checkpoint: Path | None, threads: int | None
     ) -> None:
         if threads is not None and threads < 1:
             raise ValueError(f"threads must be >= 1 or None, got {threads}")
         self.model = model.eval()
         self.encoder = encoder
         self.card = card
-        self.checkpoint = folder
+        self.checkpoint = checkpoint
         self.threads = threads
         self._text_cache: dict[str, Any] = {}
 

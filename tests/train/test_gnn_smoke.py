@@ -34,7 +34,7 @@ def compose_gnn(overrides: list[str], tmp_path: Path) -> DictConfig:
 @pytest.mark.parametrize("experiment", GNN_EXPERIMENTS)
 def test_configs_instantiate(experiment: str, tmp_path: Path) -> None:
     cfg = compose_gnn([f"experiment={experiment}"], tmp_path)
-    assert cfg.export_dir.endswith(f"checkpoints/gnn/{cfg.name}")
+    assert cfg.export_path.endswith(f"checkpoints/gnn/{cfg.name}.safetensors")
     module = instantiate(cfg.model)
     assert module.model.arch == "gnn"
     instantiate(cfg.trainer, logger=False)
@@ -50,9 +50,9 @@ def test_fast_dev_run(experiment: str, tmp_path: Path) -> None:
     cfg = compose_gnn([f"experiment={experiment}", "debug=gnn_fdr"], tmp_path)
     metrics = train(cfg)
     assert "val/whole/top1" in metrics and 0 <= metrics["val/whole/top1"] <= 100
-    export = Path(cfg.export_dir)
+    export = Path(cfg.export_path)
     assert export.is_relative_to(tmp_path)
-    card = json.loads((export / "config.json").read_text())
+    card = json.loads(export.with_suffix(".json").read_text())
     assert card["experiment"] == experiment and card["seed"] == 0 and card["data"]["split"] == "train"
     assert {"features", "data", "training", "versions", "git_sha", "metrics"} <= set(card)
     assert load_gnn(export).arch == "gnn"  # the export loads back, card checks included

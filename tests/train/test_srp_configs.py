@@ -36,7 +36,7 @@ def test_default_config_is_the_srp_base_experiment(tmp_path: Path) -> None:
     for group in ("data", "model", "trainer", "encoder"):
         assert OmegaConf.to_container(default[group]) == OmegaConf.to_container(base[group]), group
     assert default.trainer.deterministic is True and default.trainer.accelerator == "cpu"
-    assert default.export_dir.endswith("checkpoints/srp/srp_base")
+    assert default.export_path.endswith("checkpoints/srp/srp_base.safetensors")
     assert list(default.logger) == ["wandb"] and default.logger.wandb.offline is True
 
 
@@ -57,7 +57,7 @@ def test_experiments_compose_and_instantiate(experiment: str, tmp_path: Path) ->
 def test_debug_configs(debug: str, tmp_path: Path) -> None:
     cfg = compose_srp([f"debug={debug}"], tmp_path)
     assert cfg.logger is None
-    assert str(tmp_path) in cfg.export_dir  # debug runs never write to checkpoints/
+    assert str(tmp_path) in cfg.export_path  # debug runs never write to checkpoints/
     assert cfg.data.n_train <= 4096
     instantiate(cfg.trainer, logger=False)
 

@@ -66,8 +66,8 @@ def test_fast_dev_run(experiment: str, tmp_path: Path, request: pytest.FixtureRe
     cfg = compose_srp([f"experiment={experiment}", "debug=fdr", *extra], tmp_path)
     metrics = train(cfg)
     assert 0 <= metrics["heldout/acc"] <= 100 and "val/acc" in metrics
-    export = Path(cfg.export_dir)
-    card = json.loads((export / "config.json").read_text())
+    export = Path(cfg.export_path)
+    card = json.loads(export.with_suffix(".json").read_text())
     assert card["experiment"] == experiment and card["seed"] == 0
     assert card["text_encoder"]["name"] == ("clip" if experiment == "srp_clip" else "minilm")
     assert {"phrase_table", "data_synth", "versions", "git_sha", "metrics"} <= set(card)
@@ -84,7 +84,7 @@ def test_runs_are_deterministic_for_a_seed(tmp_path: Path) -> None:
     for run in ("a", "b"):
         cfg = compose_srp(["debug=limit", "trainer.max_epochs=1", "trainer.limit_train_batches=4"], tmp_path / run)
         train(cfg)
-        exports.append(load(cfg.export_dir))
+        exports.append(load(cfg.export_path))
     assert state_dicts_close(*exports)
 
 
@@ -113,5 +113,5 @@ def test_multirun_sweep(tmp_path: Path) -> None:
     ]
     out = subprocess.run(cmd, capture_output=True, text=True, timeout=600, env=env, cwd=ROOT)
     assert out.returncode == 0, out.stderr[-3000:]
-    cards = sorted(tmp_path.glob("*/export/config.json"))
+    cards = sorted(tmp_path.glob("*/srp_base.json"))
     assert [json.loads(c.read_text())["model"]["hidden"] for c in cards] == [32, 64]

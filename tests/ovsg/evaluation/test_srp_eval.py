@@ -47,7 +47,7 @@ def test_missing_pairs_file(tmp_path) -> None:
         load_eval_pairs(tmp_path)
 
 
-@pytest.mark.skipif(not (DEFAULT_CHECKPOINT / "config.json").is_file(), reason="no committed SRP checkpoint")
+@pytest.mark.skipif(not DEFAULT_CHECKPOINT.with_suffix(".json").is_file(), reason="no committed SRP checkpoint")
 def test_run_json(capsys) -> None:
     parser = argparse.ArgumentParser()
     srp_eval.add_arguments(parser)
@@ -62,7 +62,7 @@ def test_run_json(capsys) -> None:
     assert "held-out phrasings" in capsys.readouterr().out
 
 
-@pytest.mark.skipif(not (DEFAULT_CHECKPOINT / "config.json").is_file(), reason="no committed SRP checkpoint")
+@pytest.mark.skipif(not DEFAULT_CHECKPOINT.with_suffix(".json").is_file(), reason="no committed SRP checkpoint")
 def test_time_srp_batch() -> None:
     out = srp_eval.time_srp_batch(256, repeats=3)
     assert out["pairs"] == 256 and out["p50_ms"] > 0

@@ -15,6 +15,7 @@ from ovsg.models import (
     SRPConfig,
     SRPModel,
     add_model_config,
+    checkpoint_files,
     create_model,
     export,
     list_models,
@@ -153,12 +154,12 @@ def test_add_model_config(tmp_path: Path) -> None:
 def test_export_load_round_trip(name: str, tmp_path: Path) -> None:
     torch.manual_seed(0)
     model = create_model(name).eval()
-    folder = export(model, tmp_path / name, {"experiment": "test", "metrics": {"accuracy": 1.0}})
-    assert (folder / "model.safetensors").is_file()
-    card = read_card(folder)
+    ckpt = export(model, tmp_path / name, {"experiment": "test", "metrics": {"accuracy": 1.0}})
+    assert ckpt.is_file()
+    card = read_card(ckpt)
     assert card["arch"] == "srp" and card["format_version"] == 1
     assert card["model"] == json.loads(json.dumps(asdict(model.config)))
-    loaded = load(folder)
+    loaded = load(ckpt)
     assert loaded.config == model.config  # the phrase templates come back as a tuple
     pose = torch.randn(7, POSE_DIM)
     text = torch.nn.functional.normalize(torch.randn(3, model.config.text_dim), dim=1)
@@ -166,36 +167,49 @@ def test_export_load_round_trip(name: str, tmp_path: Path) -> None:
         torch.testing.assert_close(loaded.grid_logits(pose, text), model.grid_logits(pose, text), rtol=0, atol=1e-6)
 
 
+def test_a_checkpoint_is_named_by_either_file_or_its_stem(tmp_path: Path) -> None:
+    weights = export(SRPModel(TINY), tmp_path / "sub" / "tiny", {})
+    assert weights == tmp_path / "sub" / "tiny.safetensors" and weights.with_suffix(".json").is_file()
+    assert checkpoint_files(tmp_path / "sub" / "tiny.json") == (weights, weights.with_suffix(".json"))
+    for name in (weights, weights.with_suffix(".json"), tmp_path / "sub" / "tiny"):
+        assert load(name).config == TINY
+    with pytest.raises(ValueError, match="is a folder; an ovsg checkpoint is a <name>.safetensors"):
+        load(tmp_path / "sub")
+    weights.with_suffix(".json").unlink()
+    with pytest.raises(FileNotFoundError, match="needs tiny.safetensors and its card tiny.json side by side"):
+        load(weights)
+
+
 def test_load_is_strict(tmp_path: Path) -> None:
-    folder = export(SRPModel(TINY), tmp_path / "m", {})
-    card = json.loads((folder / "config.json").read_text())
+    ckpt = export(SRPModel(TINY), tmp_path / "m", {})
+    card = json.loads(ckpt.with_suffix(".json").read_text())
     card["model"]["pose_layers"] = 4  # the card now describes a model with more layers than the weights
-    (folder / "config.json").write_text(json.dumps(card))
+    ckpt.with_suffix(".json").write_text(json.dumps(card))
     with pytest.raises(ValueError, match=r"(?s)does not match the srp model.*Missing key.*pose_encoder"):
-        load(folder)
+        load(ckpt)
 
 
 def test_load_reports_unexpected_keys(tmp_path: Path) -> None:
     from safetensors.torch import load_file, save_file
 
-    folder = export(SRPModel(TINY), tmp_path / "m", {})
-    weights = load_file(str(folder / "model.safetensors"))
+    ckpt = export(SRPModel(TINY), tmp_path / "m", {})
+    weights = load_file(str(ckpt))
     weights["extra.weight"] = torch.zeros(2)
-    save_file(weights, str(folder / "model.safetensors"))
+    save_file(weights, str(ckpt))
     with pytest.raises(ValueError, match=r"(?s)Unexpected key.*extra.weight"):
-        load(folder)
+        load(ckpt)
 
 
 def test_load_rejects_unknown_arch_and_format(tmp_path: Path) -> None:
-    folder = export(SRPModel(TINY), tmp_path / "m", {})
-    card = json.loads((folder / "config.json").read_text())
-    (folder / "config.json").write_text(json.dumps({**card, "arch": "no_such_arch"}))
+    ckpt = export(SRPModel(TINY), tmp_path / "m", {})
+    card = json.loads(ckpt.with_suffix(".json").read_text())
+    ckpt.with_suffix(".json").write_text(json.dumps({**card, "arch": "no_such_arch"}))
     with pytest.raises(ValueError, match="unknown arch 'no_such_arch'"):
-        load(folder)
-    (folder / "config.json").write_text(json.dumps({**card, "format_version": 99}))
+        load(ckpt)
+    ckpt.with_suffix(".json").write_text(json.dumps({**card, "format_version": 99}))
     with pytest.raises(ValueError, match="format_version 99"):
-        load(folder)
-    with pytest.raises(FileNotFoundError, match="not an ovsg export"):
+        load(ckpt)
+    with pytest.raises(FileNotFoundError, match="not an ovsg checkpoint"):
         load(tmp_path / "missing")
 
 

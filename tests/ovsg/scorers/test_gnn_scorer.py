@@ -1,4 +1,4 @@
-"""The "gnn" graph scorer with the committed checkpoint (checkpoints/gnn/gnn_base) on the demo scene."""
+"""The "gnn" graph scorer with the committed checkpoint (checkpoints/gnn/gnn_base.safetensors) on the demo scene."""
 
 from __future__ import annotations
 
@@ -14,7 +14,7 @@ from ovsg.scorers import SCORERS
 from ovsg.scorers.gnn_scorer import DEFAULT_CHECKPOINT, load_gnn
 
 needs_checkpoint = pytest.mark.skipif(
-    not (DEFAULT_CHECKPOINT / "model.safetensors").is_file(),
+    not DEFAULT_CHECKPOINT.is_file(),
     reason=f"no committed GNN checkpoint at {DEFAULT_CHECKPOINT} (train one: python train/gnn.py)",
 )
 

@@ -28,7 +28,7 @@ CHAIR_LEFT = box((-1.6, 0.0, 0.45), (0.5, 0.5, 0.9))  # 0.55 m left of the table
 CHAIR_FRONT = box((0.0, -1.1, 0.45), (0.5, 0.5, 0.9))  # 0.35 m in front of its front edge
 
 needs_checkpoint = pytest.mark.skipif(
-    not (DEFAULT_CHECKPOINT / "config.json").is_file(),
+    not DEFAULT_CHECKPOINT.with_suffix(".json").is_file(),
     reason=f"no committed SRP checkpoint at {DEFAULT_CHECKPOINT} (train one: python train/srp.py)",
 )
 
@@ -101,11 +101,11 @@ def test_check_phrase_accepts_free_wording(srp: SRPScorer) -> None:
 
 @needs_checkpoint
 def test_card_records_what_it_was_trained_with() -> None:
-    card = json.loads((DEFAULT_CHECKPOINT / "config.json").read_text())
+    card = json.loads(DEFAULT_CHECKPOINT.with_suffix(".json").read_text())
     assert card["arch"] == "srp" and card["text_encoder"]["name"] == "minilm" and card["text_encoder"]["dim"] == 384
     assert card["phrase_table"]["hash"] == load_phrase_table().hash
     assert card["metrics"]["heldout"]["accuracy"] > 90
-    assert (DEFAULT_CHECKPOINT / "model.safetensors").stat().st_size < 5_000_000
+    assert DEFAULT_CHECKPOINT.stat().st_size < 5_000_000
 
 
 # --------------------------------------------------------------------------- card mismatches
@@ -123,12 +123,12 @@ def tiny_checkpoint(tmp_path: Path, encoders) -> Path:
     return export(model, tmp_path / "tiny", card)
 
 
-def _edit_card(folder: Path, **changes: object) -> None:
-    card = json.loads((folder / "config.json").read_text())
+def _edit_card(ckpt: Path, **changes: object) -> None:
+    card = json.loads(ckpt.with_suffix(".json").read_text())
     for key, value in changes.items():
         section, field = key.split("__")
         card[section][field] = value
-    (folder / "config.json").write_text(json.dumps(card))
+    ckpt.with_suffix(".json").write_text(json.dumps(card))
 
 
 def test_tiny_checkpoint_loads(tiny_checkpoint: Path) -> None:
@@ -177,8 +177,9 @@ def test_missing_checkpoint(tmp_path: Path) -> None:
 
 
 def test_corrupt_weights_are_a_clear_error(tiny_checkpoint: Path, tmp_path: Path) -> None:
-    other = tmp_path / "other"
-    shutil.copytree(tiny_checkpoint, other)
+    other = tmp_path / "other.safetensors"
+    shutil.copy(tiny_checkpoint, other)
+    shutil.copy(tiny_checkpoint.with_suffix(".json"), other.with_suffix(".json"))
     _edit_card(other, model__hidden=32)
     with pytest.raises(ValueError, match="does not match the srp model"):
         SRPScorer(other)
