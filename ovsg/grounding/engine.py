@@ -34,7 +34,7 @@ from ovsg.scorers.graph_scorers import SCORERS, ScoredCandidates
 from ovsg.spatial.frames import WORLD_LOOK, look_for_anchor, to_frame
 from ovsg.spatial.keywords import UnknownPhraseError
 from ovsg.spatial.rules import between_fraction
-from ovsg.spatial.scorer import SPATIAL_SCORERS, SpatialScorer, is_comparative
+from ovsg.spatial.scorer import SPATIAL_SCORERS, SpatialScorer, is_comparative, pragmatic_log_prior
 from ovsg.spatial.superlatives import goodness, read_superlative
 
 log = logging.getLogger(__name__)
@@ -253,11 +253,12 @@ class Grounder:
             look = np.broadcast_to(WORLD_LOOK, (len(anchor), 2))
         origin = self.graph.centers[anchor, :2]
         boxes, facing = self.graph.boxes, self.graph.facing
-        return self.spatial.log_score(
-            phrase,
-            to_frame(boxes[subject], look, origin, facing[subject]),
-            to_frame(boxes[anchor], look, origin, facing[anchor]),
-        )
+        framed_subject = to_frame(boxes[subject], look, origin, facing[subject])
+        framed_anchor = to_frame(boxes[anchor], look, origin, facing[anchor])
+        log_p = self.spatial.log_score(phrase, framed_subject, framed_anchor)
+        if not self.spatial.pragmatic:  # a scorer that only says whether the phrase holds
+            log_p = log_p + pragmatic_log_prior(phrase, framed_subject, framed_anchor)
+        return log_p
 
     def _stated_pairs(self, neighbour: Neighbour, candidates: np.ndarray) -> EdgePairs:
         """Pairs joined by a stated relation of the edge's type, in the edge's direction."""

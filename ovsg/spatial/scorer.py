@@ -24,6 +24,9 @@ class SpatialScorer(ABC):
     """Scores "subject <phrase> anchor" for a batch of pose pairs given in one frame each."""
 
     name: str
+    #: Whether ``log_score`` already includes ``pragmatic_log_prior``; where it does not (a scorer
+    #: that only says whether a phrase holds, as the SRP), the engine adds the prior itself.
+    pragmatic: bool = False
 
     @abstractmethod
     def score(self, phrase: str, subject: np.ndarray, anchor: np.ndarray) -> np.ndarray:
@@ -48,6 +51,35 @@ class SpatialScorer(ABC):
 SPATIAL_SCORERS: Registry[type[SpatialScorer]] = Registry("spatial scorer")
 
 
+def pragmatic_log_prior(
+    phrase: str,
+    subject: np.ndarray,
+    anchor: np.ndarray,
+    lateral_temperature: float = 0.2,
+    proximity_scale: float = 3.0,
+) -> np.ndarray:
+    """What a speaker means beyond the phrase being true, as a log-prior over pose pairs.
+
+    A lone direction ("in front of") points straight out from the anchor, not diagonally; of two
+    anchors that both satisfy a directional or "near" phrase, the nearer one is meant (the cup
+    left of the machine is the one next to it). These preferences hold whatever decides truth,
+    so the engine applies them to any scorer; phrases the keyword reading cannot place get 0.
+
+    Shapes:
+        subject: (M, 6), anchor: (M, 6) in one frame -> (M,) <= 0
+    """
+    try:
+        relations = base_relations_of(phrase)
+    except UnknownPhraseError:
+        return np.zeros(len(subject))
+    log_p = np.zeros(len(subject))
+    if len(relations) == 1 and relations[0] in DIRECTIONAL:
+        log_p += log_expit(lateral_margin(relations[0], subject, anchor) / lateral_temperature)
+    if any(rel in PROXIMAL for rel in relations):
+        log_p -= proximity(subject, anchor) / proximity_scale
+    return log_p
+
+
 def is_comparative(phrase: str) -> bool:
     """Whether a phrase ranks candidates against each other: "near", "left of" (not "on", "above", "in").
 
@@ -66,13 +98,13 @@ def is_comparative(phrase: str) -> bool:
 class GeometricRuleScorer(SpatialScorer):
     """The geometric-rule baseline: keyword reading of the phrase, soft margins of the base rules.
 
-    Each asserted base relation contributes ``sigmoid(margin / temperature)``; a lone
-    direction ("in front of") also prefers the anchor's strip over the diagonals; a
-    directional relation (and "near") is also discounted by the gap between the boxes, so
-    that of two cups left of a machine the one next to it is preferred.
+    Each asserted base relation contributes ``sigmoid(margin / temperature)``, times
+    ``pragmatic_log_prior``'s preferences (the anchor's strip over its diagonals for a lone
+    direction; the nearer of two anchors for a directional or "near" phrase).
     """
 
     name = "rules"
+    pragmatic = True
 
     def __init__(
         self, temperature: float = 0.05, proximity_scale: float = 3.0, lateral_temperature: float = 0.2
@@ -90,12 +122,7 @@ class GeometricRuleScorer(SpatialScorer):
         return np.exp(self.log_score(phrase, subject, anchor))
 
     def log_score(self, phrase: str, subject: np.ndarray, anchor: np.ndarray) -> np.ndarray:
-        relations = base_relations_of(phrase)
         log_p = np.zeros(len(subject))
-        for rel in relations:
+        for rel in base_relations_of(phrase):
             log_p += log_expit(margin(rel, subject, anchor) / self.temperature)
-        if len(relations) == 1 and relations[0] in DIRECTIONAL:  # a lone direction: straight out, not diagonal
-            log_p += log_expit(lateral_margin(relations[0], subject, anchor) / self.lateral_temperature)
-        if any(rel in PROXIMAL for rel in relations):
-            log_p -= proximity(subject, anchor) / self.proximity_scale
-        return log_p
+        return log_p + pragmatic_log_prior(phrase, subject, anchor, self.lateral_temperature, self.proximity_scale)

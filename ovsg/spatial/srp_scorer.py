@@ -19,10 +19,12 @@ import numpy as np
 
 from ovsg.encoders.base import TextEncoder, create_encoder
 from ovsg.spatial.phrases import load_phrase_table
-from ovsg.spatial.scorer import SPATIAL_SCORERS, SpatialScorer
+from ovsg.spatial.scorer import SPATIAL_SCORERS, SpatialScorer, is_comparative
 
 log = logging.getLogger(__name__)
 
+#: Log-likelihood below which comparative SRP scores are tied (p = 0.001): a clearly false pair.
+LOG_FLOOR = float(np.log(1e-3))
 #: The exported default SRP (srp_base.safetensors + its srp_base.json card), committed with the repository.
 DEFAULT_CHECKPOINT = Path(__file__).resolve().parents[2] / "checkpoints" / "srp" / "srp_base.safetensors"
 
@@ -127,6 +129,21 @@ class SRPScorer(SpatialScorer):
             pose = self.model.pose_from_boxes(torch.from_numpy(subject), torch.from_numpy(anchor)).float()
             logits = self.model.fuse(self.model.encode_pose(pose), text)  # (M,)
             return torch.sigmoid(logits).double().numpy()
+
+    def log_score(self, phrase: str, subject: np.ndarray, anchor: np.ndarray) -> np.ndarray:
+        """``log(score)``; for a comparative phrase ("near", "left of") floored at ``LOG_FLOOR``.
+
+        Trained on hard labels, the SRP is confident and right about whether a phrase holds,
+        but how false a false pair is carries no order (a chair 2 m from a table scores "near"
+        higher than one 0.6 m away). For comparative phrases the engine's pragmatic prior
+        orders such pairs (the nearer, the straighter ahead), so the floor ties them and lets
+        it; for "on", "in", "above" nothing else orders them, and the SRP's own order is kept.
+
+        Shapes:
+            subject: (M, 6), anchor: (M, 6) -> (M,) <= 0
+        """
+        log_p = super().log_score(phrase, subject, anchor)
+        return np.maximum(log_p, LOG_FLOOR) if is_comparative(phrase) else log_p
 
     # ------------------------------------------------------------------ batches of phrases
     def score_grid(self, phrases: list[str], subject: np.ndarray, anchor: np.ndarray, batch: int = 4096) -> np.ndarray:

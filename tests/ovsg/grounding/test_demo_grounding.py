@@ -131,3 +131,29 @@ def test_comparative_relation_prefers_the_exactly_named_anchor(encoders):
     assert Grounder(graph).ground("target @ lamp; lamp -- near -- chair")[0].node.id == 1
     absolute = Grounder(graph, GroundingConfig(relative_relations=False)).ground("target @ lamp; lamp -- near -- chair")
     assert absolute[0].node.id == 2  # without comparison, the look-alike anchor wins
+
+
+class _EverythingHolds:
+    """A spatial scorer that only says whether a phrase holds, and says it always does."""
+
+    name = "everything-holds"
+    pragmatic = False
+
+    def check_phrase(self, phrase: str) -> None:
+        pass
+
+    def log_score(self, phrase: str, subject: np.ndarray, anchor: np.ndarray) -> np.ndarray:
+        return np.zeros(len(subject))
+
+
+def test_the_engine_adds_the_pragmatic_prior_to_a_scorer_without_it(demo_graph):
+    """With truth tied everywhere, "near" still means the nearest cup (what the SRP relies on)."""
+    from ovsg.spatial.rules import proximity
+
+    grounder = Grounder(demo_graph, spatial_scorer=_EverythingHolds())  # type: ignore[arg-type]
+    top = grounder.ground("target @ cup; cup -- near -- sofa")[0]
+    boxes = demo_graph.boxes
+    cups = [i for i, n in enumerate(demo_graph.nodes) if n.text == "cup"]
+    sofa = next(i for i, n in enumerate(demo_graph.nodes) if n.text == "sofa")
+    gaps = proximity(boxes[cups], np.repeat(boxes[[sofa]], len(cups), axis=0))
+    assert top.node.id == demo_graph.nodes[cups[int(np.argmin(gaps))]].id

@@ -12,7 +12,7 @@ from ovsg.graph.box import box_from_center_size, centers
 from ovsg.spatial.frames import WORLD_LOOK, look_for_anchor, look_for_viewer, to_frame
 from ovsg.spatial.keywords import UnknownPhraseError, base_relations_of
 from ovsg.spatial.rules import BASE_RELATIONS, NEAR_DISTANCE, holds, margin
-from ovsg.spatial.scorer import SPATIAL_SCORERS, GeometricRuleScorer
+from ovsg.spatial.scorer import SPATIAL_SCORERS, GeometricRuleScorer, pragmatic_log_prior
 
 
 def box(center: tuple[float, float, float], size: tuple[float, float, float] = (1.0, 1.0, 1.0)) -> np.ndarray:
@@ -330,6 +330,27 @@ def test_scorer_prefers_the_nearer_of_two_cups_left_of_the_machine(scorer: Geome
     p = scorer.score("left of", np.concatenate([near_cup, far_cup]), np.concatenate([machine, machine]))
     assert m("left", near_cup, machine) > 0 and m("left", far_cup, machine) > 0  # both are left of it
     assert p[0] > p[1]
+
+
+def test_pragmatic_prior_prefers_the_nearer_and_the_straight_ahead() -> None:
+    machine = box((0.0, 0.0, 0.9), (0.3, 0.3, 0.35))
+    near_cup, far_cup = box((-0.35, 0.0, 0.8), (0.1, 0.1, 0.11)), box((-2.0, 0.0, 0.8), (0.1, 0.1, 0.11))
+    prior = pragmatic_log_prior("left of", np.concatenate([near_cup, far_cup]), np.repeat(machine, 2, axis=0))
+    assert prior[0] > prior[1]
+    straight, diagonal = box((0.0, -1.5, 0.5)), box((1.5, -1.5, 0.5))
+    prior = pragmatic_log_prior("in front of", np.concatenate([straight, diagonal]), np.repeat(ANCHOR, 2, axis=0))
+    assert prior[0] > prior[1]
+    for phrase in ("on top of", "xyzzy of"):  # no preference beyond truth, or a phrase nobody can read
+        np.testing.assert_array_equal(pragmatic_log_prior(phrase, near_cup, machine), [0.0])
+
+
+def test_rule_scorer_is_its_margins_plus_the_prior(scorer: GeometricRuleScorer) -> None:
+    from scipy.special import log_expit
+
+    assert scorer.pragmatic  # so the engine does not add the prior a second time
+    subject, anchor = box((-1.6, 0.2, 0.45), (0.5, 0.5, 0.9)), TABLE
+    want = log_expit(m("left", subject, anchor) / scorer.temperature) + pragmatic_log_prior("left of", subject, anchor)
+    np.testing.assert_allclose(scorer.log_score("left of", subject, anchor), want)
 
 
 def test_scorer_compound_phrase_needs_every_relation(scorer: GeometricRuleScorer) -> None:

@@ -152,6 +152,22 @@ def test_scoring_reads_phrases_through_the_models_templates(tiny_checkpoint: Pat
     np.testing.assert_allclose(grid[:, 0], want, rtol=1e-5)
 
 
+@needs_checkpoint
+def test_comparative_phrases_are_floored_and_others_are_not(srp: SRPScorer) -> None:
+    """Below p = 0.001 a "near" score carries no order, so the engine's prior decides; "on" keeps its own."""
+    from ovsg.spatial.srp_scorer import LOG_FLOOR
+
+    rng = np.random.default_rng(0)
+    centres = rng.uniform(-5, 5, size=(64, 3))
+    subjects = np.concatenate([centres - 0.2, centres + 0.2], axis=1)
+    anchors = np.repeat(TABLE, 64, axis=0)
+    for phrase, floored in (("near", True), ("on", False)):
+        raw = np.log(np.maximum(srp.score(phrase, subjects, anchors), np.finfo(float).tiny))
+        assert np.any(raw < LOG_FLOOR)  # far-off boxes: clearly false
+        want = np.maximum(raw, LOG_FLOOR) if floored else raw
+        np.testing.assert_allclose(srp.log_score(phrase, subjects, anchors), want)
+
+
 @pytest.mark.parametrize(
     "changes,message",
     [
