@@ -58,7 +58,11 @@ def build_parser() -> argparse.ArgumentParser:
     ground.add_argument("--dsl", action="store_true", help="read the query as DSL (default: when it has 'target @')")
     ground.add_argument("--parser", default="offline", choices=PARSERS, help="English query parser")
     ground.add_argument("--method", default="likelihood", choices=METHODS)
-    ground.add_argument("--spatial-scorer", default="rules", help="spatial relation scorer (default: rules)")
+    ground.add_argument(
+        "--spatial-scorer",
+        default=GroundingConfig().spatial_scorer,
+        help=f"spatial relation scorer: srp or rules (default: {GroundingConfig().spatial_scorer})",
+    )
     ground.add_argument(
         "--frame", default="world", choices=("world", "anchor"), help="frame of left/right/front/behind"
     )

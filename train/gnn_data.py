@@ -39,7 +39,7 @@ class GNNDataConfig:
     queries_per_building: int = 20
     seed: int = 1000
     parser: str = "offline"
-    spatial_scorer: str = "rules"
+    spatial_scorer: str = "srp"
     #: None: $OVSG_DATA_ROOT or ../shared/data
     data_root: str | None = None
 
@@ -180,7 +180,7 @@ class GNNDataModule(L.LightningDataModule):
         queries_per_building: int = 20,
         data_seed: int = 1000,
         parser: str = "offline",
-        spatial_scorer: str = "rules",
+        spatial_scorer: str = "srp",
         data_root: str | None = None,
         cache_dir: str | None = None,
         batch_size: int = 64,

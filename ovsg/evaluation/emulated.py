@@ -39,6 +39,7 @@ from ovsg.benchmarks.emulated import (
     manifest,
 )
 from ovsg.benchmarks.metrics import THRESHOLDS, TOP_K, QueryOutcome, failed, outcome, summarize
+from ovsg.grounding.config import GroundingConfig
 from ovsg.query.dsl import format_dsl
 from ovsg.query.graph import QueryGraph
 
@@ -86,7 +87,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         default="offline",
         help="query parser (offline, llm) or 'oracle': the generated graph (analysis only)",
     )
-    parser.add_argument("--spatial-scorer", default="rules", help="spatial relation scorer (rules, srp)")
+    parser.add_argument(
+        "--spatial-scorer",
+        default=GroundingConfig().spatial_scorer,
+        help=f"spatial relation scorer: srp or rules (default: {GroundingConfig().spatial_scorer})",
+    )
     parser.add_argument("--frame", default="world", choices=("world", "anchor"), help="frame of left/right/front")
     parser.add_argument(
         "--vocabulary-study",
@@ -157,7 +162,7 @@ def command_line(args: argparse.Namespace) -> str:
         ("--queries", args.queries, defaults.queries_per_building),
         ("--seed", args.seed, defaults.seed),
         ("--parser", args.parser, "offline"),
-        ("--spatial-scorer", args.spatial_scorer, "rules"),
+        ("--spatial-scorer", args.spatial_scorer, GroundingConfig().spatial_scorer),
         ("--frame", args.frame, "world"),
     ):
         if value != default:
@@ -176,7 +181,7 @@ class Settings:
 
     methods: tuple[str, ...]
     parser: str = "offline"
-    spatial_scorer: str = "rules"
+    spatial_scorer: str = GroundingConfig().spatial_scorer
     frame: str = "world"
     variants: tuple[str, ...] = ("standard",)
     verbose: bool = False
@@ -209,7 +214,6 @@ class _Worker:
 
     def building(self, building: EmulatedBuilding, queries: Sequence[EmulatedQuery]) -> list[dict[str, Any]]:
         """Ground every query of one building with every method; one record per query and variant."""
-        from ovsg.grounding.config import GroundingConfig
         from ovsg.grounding.engine import Grounder
         from ovsg.parsing.vocabulary import SceneVocabulary
 

@@ -15,8 +15,9 @@ Method = Literal["likelihood", "jaccard", "simpson", "semantic", "gnn"]
 class GroundingConfig:
     #: Graph scorer: likelihood (OVSG-L), jaccard (OVSG-J), simpson (OVSG-S), semantic (no context), gnn (learned).
     method: Method = "likelihood"
-    #: Spatial scorer for spatial relations: "rules" (geometric baseline) or a trained SRP.
-    spatial_scorer: str = "rules"
+    #: Spatial scorer for spatial relations: "srp" (the trained SRP, checkpoints/srp/srp_base) or
+    #: "rules" (the geometric baseline); the SRP is the default since it matched the rules on Sr3D.
+    spatial_scorer: str = "srp"
     #: Frame for left/right/front/behind: world axes, or the anchor's own facing frame where known.
     frame: FrameName = "world"
     #: Referring expressions compare: "the mirror near the curtain" is the mirror nearer to it than the

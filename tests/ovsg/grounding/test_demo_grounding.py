@@ -78,8 +78,10 @@ def test_missing_target_type_is_a_clear_error(demo_graph):
 
 
 def test_unreadable_spatial_phrase_is_ignored_and_reported(demo_graph, caplog):
+    """The rule scorer reads keywords only (the SRP reads any wording)."""
+    rules = GroundingConfig(spatial_scorer="rules")
     with caplog.at_level("WARNING", logger="ovsg.grounding.engine"):
-        results = Grounder(demo_graph).ground("target @ cup; cup -- facing -- sofa; cup -- on -- shelf")
+        results = Grounder(demo_graph, rules).ground("target @ cup; cup -- facing -- sofa; cup -- on -- shelf")
     assert "ignoring the relation" in caplog.text and "'facing'" in caplog.text
     assert results[0].node.id == 6  # the readable relation still decides
     assert "facing" in results[0].explanation["ignored"][0]
