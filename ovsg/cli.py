@@ -15,7 +15,7 @@ from collections.abc import Sequence
 from typing import Any
 
 from ovsg import __version__
-from ovsg.grounding.config import GroundingConfig
+from ovsg.grounding.config import GroundingConfig, add_spatial_scorer_argument
 from ovsg.parsing import SceneVocabulary, parse_query
 
 log = logging.getLogger("ovsg")
@@ -58,11 +58,7 @@ def build_parser() -> argparse.ArgumentParser:
     ground.add_argument("--dsl", action="store_true", help="read the query as DSL (default: when it has 'target @')")
     ground.add_argument("--parser", default="offline", choices=PARSERS, help="English query parser")
     ground.add_argument("--method", default="likelihood", choices=METHODS)
-    ground.add_argument(
-        "--spatial-scorer",
-        default=GroundingConfig().spatial_scorer,
-        help=f"spatial relation scorer: srp or rules (default: {GroundingConfig().spatial_scorer})",
-    )
+    add_spatial_scorer_argument(ground)
     ground.add_argument(
         "--frame", default="world", choices=("world", "anchor"), help="frame of left/right/front/behind"
     )

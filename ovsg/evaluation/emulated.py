@@ -39,7 +39,7 @@ from ovsg.benchmarks.emulated import (
     manifest,
 )
 from ovsg.benchmarks.metrics import THRESHOLDS, TOP_K, QueryOutcome, failed, outcome, summarize
-from ovsg.grounding.config import GroundingConfig
+from ovsg.grounding.config import GroundingConfig, add_spatial_scorer_argument
 from ovsg.query.dsl import format_dsl
 from ovsg.query.graph import QueryGraph
 
@@ -87,11 +87,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         default="offline",
         help="query parser (offline, llm) or 'oracle': the generated graph (analysis only)",
     )
-    parser.add_argument(
-        "--spatial-scorer",
-        default=GroundingConfig().spatial_scorer,
-        help=f"spatial relation scorer: srp or rules (default: {GroundingConfig().spatial_scorer})",
-    )
+    add_spatial_scorer_argument(parser)
     parser.add_argument("--frame", default="world", choices=("world", "anchor"), help="frame of left/right/front")
     parser.add_argument(
         "--vocabulary-study",

@@ -16,7 +16,7 @@ from pathlib import Path
 from typing import Any
 
 from ovsg.encoders.encoder_set import EncoderSet
-from ovsg.grounding.config import GroundingConfig
+from ovsg.grounding.config import GroundingConfig, add_spatial_scorer_argument
 from ovsg.grounding.engine import Grounder
 from ovsg.query.graph import QueryGraph
 from ovsg.scenes.scannet import ScanNetScenes
@@ -31,11 +31,7 @@ def add_common_arguments(parser: argparse.ArgumentParser, default_frame: str) ->
     parser.add_argument("--scenes", default=None, help="data root with scannet/objects.jsonl.gz (or the file itself)")
     parser.add_argument("--method", default="likelihood", choices=METHODS)
     parser.add_argument("--parser", default="offline", help="query parser (offline, llm)")
-    parser.add_argument(
-        "--spatial-scorer",
-        default=GroundingConfig().spatial_scorer,
-        help=f"spatial relation scorer: srp or rules (default: {GroundingConfig().spatial_scorer})",
-    )
+    add_spatial_scorer_argument(parser)
     parser.add_argument("--frame", default=default_frame, choices=("world", "anchor"), help="frame of left/right/front")
     parser.add_argument("--limit", type=int, default=None, help="evaluate only the first N utterances")
     parser.add_argument("--json", action="store_true")

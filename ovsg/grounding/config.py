@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import argparse
 from dataclasses import dataclass
 from typing import Literal
 
@@ -55,3 +56,11 @@ class GroundingConfig:
                 raise ValueError(f"GroundingConfig.{name} must be >= 1, got {getattr(self, name)}")
         if self.frame not in ("world", "anchor"):
             raise ValueError(f"GroundingConfig.frame must be 'world' or 'anchor', got {self.frame!r}")
+
+
+def add_spatial_scorer_argument(parser: argparse.ArgumentParser) -> None:
+    """``--spatial-scorer``, defaulting to ``GroundingConfig``'s, for every command that grounds."""
+    default = GroundingConfig().spatial_scorer
+    parser.add_argument(
+        "--spatial-scorer", default=default, help=f"spatial relation scorer: srp or rules (default: {default})"
+    )

@@ -125,15 +125,23 @@ def export(model: nn.Module, path: str | Path, card: dict[str, Any] | None = Non
     return weights
 
 
-def read_card(path: str | Path) -> dict[str, Any]:
-    """The card of a checkpoint, checked for format version and architecture."""
+def read_card(path: str | Path, hint: str = "e.g. at the end of `python train/srp.py`") -> dict[str, Any]:
+    """The card of a checkpoint, checked for format version and architecture.
+
+    ``hint`` ends the missing-checkpoint message: how the caller's kind of checkpoint is made.
+    """
     weights, card_file = checkpoint_files(path)
     if not card_file.is_file() or not weights.is_file():
         raise FileNotFoundError(
             f"{str(path)!r} is not an ovsg checkpoint: it needs {weights.name} and its card {card_file.name} "
-            "side by side (written by ovsg.models.export, e.g. at the end of `python train/srp.py`)"
+            f"side by side (written by ovsg.models.export, {hint})"
         )
-    card = json.loads(card_file.read_text(encoding="utf-8"))
+    try:
+        card = json.loads(card_file.read_text(encoding="utf-8"))
+    except (UnicodeDecodeError, json.JSONDecodeError) as err:
+        raise ValueError(f"{card_file}: not a JSON card ({err})") from err
+    if not isinstance(card, dict):
+        raise ValueError(f"{card_file}: a card is a JSON object, got {type(card).__name__}")
     version = card.get("format_version")
     if version != FORMAT_VERSION:
         raise ValueError(f"{card_file}: format_version {version!r}, this ovsg reads {FORMAT_VERSION}")

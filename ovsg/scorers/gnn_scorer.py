@@ -50,18 +50,12 @@ def load_gnn(path: str | Path | None = None) -> Any:
     """The exported GNN scorer (cached per checkpoint); clear errors for a missing or mismatched export."""
     from ovsg.models import checkpoint_files, load, read_card, verify_card
 
-    weights, card_file = checkpoint_files(path if path is not None else checkpoint_path())
+    weights, _ = checkpoint_files(path if path is not None else checkpoint_path())
     key = str(weights.resolve())
     with _LOCK:
         if key in _MODELS:
             return _MODELS[key]
-        if not (weights.is_file() and card_file.is_file()):
-            raise FileNotFoundError(
-                f"no GNN scorer checkpoint at {str(weights)!r} "
-                f"(it needs {weights.name} and its card {card_file.name}); "
-                "train one with `python train/gnn.py` or set OVSG_GNN_CHECKPOINT=<name>.safetensors"
-            )
-        card = read_card(weights)
+        card = read_card(weights, "train one with `python train/gnn.py` or set OVSG_GNN_CHECKPOINT=<name>.safetensors")
         if card["arch"] != "gnn":
             raise ValueError(f"checkpoint {weights}: arch {card['arch']!r}, the gnn scorer needs arch 'gnn'")
         verify_card(

@@ -58,13 +58,8 @@ class SRPScorer(SpatialScorer):
         """
         from ovsg.models import checkpoint_files, load, read_card
 
-        weights, card_file = checkpoint_files(checkpoint)
-        if not (weights.is_file() and card_file.is_file()):
-            raise FileNotFoundError(
-                f"no SRP checkpoint at {str(checkpoint)!r} (it needs {weights.name} and its card {card_file.name}); "
-                "train one with `python train/srp.py` or pass checkpoint=<name>.safetensors"
-            )
-        card = read_card(weights)
+        weights, _ = checkpoint_files(checkpoint)
+        card = read_card(weights, "train one with `python train/srp.py` or pass checkpoint=<name>.safetensors")
         spec = card.get("text_encoder") or {}
         if "name" not in spec:
             raise ValueError(f"checkpoint {weights}: its card names no text_encoder")

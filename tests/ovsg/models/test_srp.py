@@ -180,6 +180,14 @@ def test_a_checkpoint_is_named_by_either_file_or_its_stem(tmp_path: Path) -> Non
         load(weights)
 
 
+def test_a_malformed_card_is_a_clear_error(tmp_path: Path) -> None:
+    ckpt = export(SRPModel(TINY), tmp_path / "m", {})
+    for text, message in (("{not json", "m.json: not a JSON card"), ("[1, 2]", "a card is a JSON object, got list")):
+        ckpt.with_suffix(".json").write_text(text)
+        with pytest.raises(ValueError, match=message):
+            load(ckpt)
+
+
 def test_load_is_strict(tmp_path: Path) -> None:
     ckpt = export(SRPModel(TINY), tmp_path / "m", {})
     card = json.loads(ckpt.with_suffix(".json").read_text())
