@@ -50,7 +50,7 @@ def train(cfg: DictConfig) -> dict[str, Any]:
     from data_synth import DATA_SYNTH_VERSION
     from data_synth.pose_pairs import GENERATOR
     from ovsg.encoders.base import create_encoder
-    from ovsg.evaluation.srp_eval import DEFAULT_PAIRS, evaluate_scorer, load_eval_pairs
+    from ovsg.evaluation.srp_report import DEFAULT_PAIRS, evaluate_scorer, load_eval_pairs
     from ovsg.models import export
     from ovsg.spatial.srp_scorer import SRPScorer
     from train.run import export_path, git_sha, start_run
@@ -112,7 +112,7 @@ def train(cfg: DictConfig) -> dict[str, Any]:
     }
     scorer = SRPScorer.from_model(model, encoder, card)
     pairs = load_eval_pairs(cfg.eval.pairs or DEFAULT_PAIRS, cfg.eval.limit)
-    doc = evaluate_scorer(scorer, pairs, heldout)
+    doc = evaluate_scorer(scorer, pairs, heldout).to_dict()
     metrics.update(
         {
             "heldout/acc": doc["accuracy"],

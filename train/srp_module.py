@@ -14,7 +14,7 @@ import lightning as L
 import torch
 import torch.nn.functional as F
 
-from ovsg.evaluation.srp_eval import binary_auroc
+from ovsg.evaluation.srp_report import binary_auroc
 from ovsg.models import create_model
 from ovsg.models.srp import SRPModel
 from train.optim import adamw_warmup_cosine

@@ -1,4 +1,4 @@
-"""`ovsg eval srp` pieces: rule labels, AUROC, the packaged evaluation pairs, the JSON document."""
+"""`ovsg eval srp` pieces: rule labels, AUROC, the packaged evaluation pairs (srp_report), the JSON document."""
 
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from ovsg.evaluation import srp_eval
-from ovsg.evaluation.srp_eval import binary_auroc, binary_metrics, load_eval_pairs, phrase_labels
+from ovsg.evaluation.srp_report import binary_auroc, binary_metrics, load_eval_pairs, phrase_labels
 from ovsg.graph.box import box_from_center_size
 from ovsg.spatial.phrases import load_phrase_table
 from ovsg.spatial.srp_scorer import DEFAULT_CHECKPOINT
