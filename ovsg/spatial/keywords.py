@@ -3,124 +3,29 @@
 The SRP learns free wording from data; the rule scorer needs a fixed reading of
 the phrase. Direction words win over the prepositions they travel with: "on the
 left side of" is *left*, "in front of" is *front*, "at the back of" is *behind*.
+The word tables are data: ``ovsg/data/spatial_keywords.json``.
 """
 
 from __future__ import annotations
 
 import re
 from functools import lru_cache
+from typing import Literal
 
+from ovsg.word_tables import WordTables
+
+_TABLES = WordTables.packaged("spatial_keywords")
 #: Words that name a direction, mapped to the base relation.
-DIRECTION_WORDS = {
-    "left": "left",
-    "leftmost": "left",
-    "right": "right",
-    "rightmost": "right",
-    "front": "front",
-    "before": "front",
-    "behind": "behind",
-    "back": "behind",
-    "rear": "behind",
-    "beyond": "behind",
-    "ahead": "front",
-}
+DIRECTION_WORDS: dict[str, str] = _TABLES.take(
+    "direction_words", dict[str, Literal["left", "right", "front", "behind"]]
+)
 #: Words that name a vertical or containment relation.
-VERTICAL_WORDS = {
-    "above": "above",
-    "over": "above",
-    "higher": "above",
-    "under": "under",
-    "underneath": "under",
-    "beneath": "under",
-    "below": "under",
-    "lower": "under",
-    "on": "on",
-    "onto": "on",
-    "atop": "on",
-    "upon": "on",
-    "top": "on",
-    "supported": "on",
-    "resting": "on",
-    "in": "in",
-    "inside": "in",
-    "within": "in",
-    "into": "in",
-    "contained": "in",
-}
-NEAR_WORDS = {
-    "near",
-    "next",
-    "beside",
-    "besides",
-    "close",
-    "closer",
-    "by",
-    "around",
-    "nearby",
-    "adjacent",
-    "alongside",
-    "neighbouring",
-    "neighboring",
-    "vicinity",
-    "proximity",
-}
+VERTICAL_WORDS: dict[str, str] = _TABLES.take("vertical_words", dict[str, Literal["above", "under", "on", "in"]])
+#: Words that name nearness.
+NEAR_WORDS = set(_TABLES.take("near_words", list[str]))
 #: Words that carry no relation of their own.
-FILLER = {
-    "of",
-    "the",
-    "a",
-    "an",
-    "to",
-    "at",
-    "is",
-    "are",
-    "it",
-    "its",
-    "side",
-    "corner",
-    "part",
-    "hand",
-    "located",
-    "placed",
-    "situated",
-    "sitting",
-    "standing",
-    "lying",
-    "positioned",
-    "just",
-    "directly",
-    "and",
-    "slightly",
-    "somewhere",
-    "area",
-    "end",
-    "edge",
-    "region",
-    "from",
-    "with",
-    "that",
-    "which",
-    "sits",
-    "stands",
-    "lies",
-    "found",
-    "kept",
-    "put",
-    "set",
-    "far",
-    "most",
-    "very",
-    "also",
-    "little",
-    "bit",
-    "hanging",
-    "immediately",
-    "off",
-    "toward",
-    "towards",
-    "facing",
-    "way",
-}
+FILLER = set(_TABLES.take("filler", list[str]))
+_TABLES.close()
 _WORD = re.compile(r"[a-z]+")
 
 

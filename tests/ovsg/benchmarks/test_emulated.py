@@ -11,7 +11,8 @@ from collections import Counter
 import numpy as np
 import pytest
 
-from ovsg.benchmarks.emulated import (
+from ovsg.benchmarks.emulated import EmulatedConfig, concept, generate, manifest
+from ovsg.benchmarks.emulated.vocabulary import (
     FACT_RELATIONS,
     NON_REFERABLE,
     REGION_PHRASES,
@@ -19,10 +20,6 @@ from ovsg.benchmarks.emulated import (
     SUPPORTS,
     SYNONYMS,
     WALKABLE,
-    EmulatedConfig,
-    concept,
-    generate,
-    manifest,
     study_phrases,
 )
 from ovsg.graph.box import AGENT_SIZE, box_gap

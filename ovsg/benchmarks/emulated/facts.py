@@ -1,0 +1,246 @@
+"""Facts: which relations hold in a building by the geometric rules, and which a query states.
+
+A spatial fact is "target <relation> anchor" with margin > 0 for a nearby anchor of another
+concept (boxes at most ``max_anchor_gap`` apart; a lone left/right/front/behind also within
+the anchor's lateral strip; "in" with the whole box inside; see ``spatial_fact_holds``).
+Targets are objects with same-label distractors; facts are chosen to rule the distractors
+out, and the context of a whole query (the room, an agent relation) likewise. No scorer that
+is evaluated (SRP, grounding engine) takes part.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+
+from ovsg.benchmarks.emulated.building import EmulatedBuilding
+from ovsg.benchmarks.emulated.config import EmulatedConfig
+from ovsg.benchmarks.emulated.nouns import concept
+from ovsg.benchmarks.emulated.vocabulary import FACT_RELATIONS, NON_REFERABLE, SUPPORTS
+from ovsg.graph.box import box_gap
+from ovsg.graph.scene_graph import Node, Relation
+from ovsg.spatial.rules import DIRECTIONAL, holds, lateral_margin, margin
+
+#: Slack (m) by which an object "in" another may stick out of its box.
+IN_TOLERANCE = 0.05
+
+
+@dataclass(frozen=True)
+class Fact:
+    """One relation of a query, true in the building by construction.
+
+    ``kind`` "spatial": the base ``relations`` hold between ``subject`` and ``object`` (node
+    keys) by the geometric rules (``relations == SUPPORTS``: ``subject`` is the target and the
+    anchor ``object`` rests on it); "region": ``subject`` is in the region ``object``;
+    "abstract": ``subject`` (an agent) has the stated predicate ``relations[0]`` to ``object``.
+    """
+
+    kind: Literal["spatial", "region", "abstract"]
+    subject: str
+    relations: tuple[str, ...]
+    object: str
+
+
+class BuildingFacts:
+    """The rules, evaluated over one building: which facts hold, and for which same-label objects."""
+
+    def __init__(self, building: EmulatedBuilding, config: EmulatedConfig) -> None:
+        self.config = config
+        nodes = building.spec.nodes
+        self.objects = [n for n in nodes if n.type == "object" and n.text not in NON_REFERABLE]
+        self.position = {n.key: i for i, n in enumerate(self.objects)}
+        self.key_to = {n.key: n for n in nodes}
+        self.boxes = np.stack([n.box for n in self.objects])  # (O, 6)
+        self.labels = np.array([n.text for n in self.objects])
+        self.concepts = np.array([concept(n.text) for n in self.objects])
+        self.regions = [n for n in nodes if n.type == "region"]
+        self.stated = {(r.subject, r.predicate, r.object) for r in building.spec.relations}
+        self.of_object: dict[str, list[Relation]] = {}
+        for r in building.spec.relations:
+            self.of_object.setdefault(r.object, []).append(r)
+
+    def spatial_holds(self, relations: tuple[str, ...], subject: np.ndarray, anchor: np.ndarray) -> np.ndarray:
+        """Whether a spatial fact holds for each (subject, anchor) pair. Shapes: (M, 6), (M, 6) -> (M,)."""
+        return spatial_fact_holds(relations, subject, anchor, self.config.max_anchor_gap)
+
+    def satisfied(self, fact: Fact, candidates: Sequence[Node]) -> set[str]:
+        """Keys of the ``candidates`` that, put in the target's place, satisfy the fact.
+
+        The other end is any entity of the same name: any object of the anchor's label (other
+        than the candidate), any region of the room's name, or the same agent and predicate.
+        """
+        if not candidates:
+            return set()
+        if fact.kind == "abstract":
+            return {c.key for c in candidates if (fact.subject, fact.relations[0], c.key) in self.stated}
+        if fact.kind == "region":
+            name = self.key_to[fact.object].text
+            rooms = np.stack([r.box for r in self.regions if r.text == name])  # (R, 6)
+            boxes = np.stack([c.box for c in candidates])  # (C, 6)
+            inside = margin("in", np.repeat(boxes, len(rooms), 0), np.tile(rooms, (len(boxes), 1))) > 0
+            return {c.key for c, ok in zip(candidates, inside.reshape(len(boxes), -1).any(1)) if ok}
+        anchors = np.flatnonzero(self.labels == self.key_to[fact.object].text)  # (A,)
+        cand = np.array([self.position[c.key] for c in candidates])  # (C,)
+        ci, ai = np.repeat(cand, len(anchors)), np.tile(anchors, len(cand))
+        ok = self.spatial_holds(fact.relations, self.boxes[ci], self.boxes[ai]) & (ci != ai)
+        hit = ok.reshape(len(cand), len(anchors)).any(1)
+        return {c.key for c, h in zip(candidates, hit) if h}
+
+    def satisfying_all(self, facts: Sequence[Fact], candidates: Sequence[Node]) -> set[str]:
+        """Keys of the ``candidates`` that satisfy every one of ``facts`` (none left: the facts are unique)."""
+        left = {c.key for c in candidates}
+        for f in facts:
+            left &= self.satisfied(f, candidates)
+        return left
+
+    def candidate_facts(self, target: Node) -> list[Fact]:
+        """Spatial facts that hold between the target and its nearest objects of other labels."""
+        other = np.flatnonzero(self.concepts != concept(target.text))  # not "the book behind the books"
+        if len(other) == 0:
+            return []
+        gaps = box_gap(self.boxes[other], target.box[None])
+        order = np.argsort(gaps, kind="stable")[: self.config.anchor_candidates]
+        near = other[order[gaps[order] <= self.config.max_anchor_gap]]
+        subject = np.broadcast_to(target.box, (len(near), 6))
+        found = [
+            (int(j), rels)
+            for rels in (*FACT_RELATIONS, SUPPORTS)
+            for j in near[self.spatial_holds(rels, subject, self.boxes[near])]
+        ]
+        found.sort(key=lambda jr: (int(np.flatnonzero(near == jr[0])[0]), (*FACT_RELATIONS, SUPPORTS).index(jr[1])))
+        return [Fact("spatial", target.key, rels, self.objects[j].key) for j, rels in found]
+
+    def region_of(self, target: Node) -> Node | None:
+        region = self.key_to.get(target.key.split("/", 1)[0] + "/room")
+        if region is not None and margin("in", target.box[None], region.box[None])[0] > 0:
+            return region
+        return None
+
+    def distractors(self, target: Node) -> list[Node]:
+        return [o for o in self.objects if o.text == target.text and o.key != target.key]
+
+
+def spatial_fact_holds(
+    relations: tuple[str, ...], subject: np.ndarray, anchor: np.ndarray, max_gap: float
+) -> np.ndarray:
+    """The generator's reading of a spatial fact "subject <relations> anchor", by the geometric rules.
+
+    Every base relation has margin > 0, a lone left/right/front/behind also holds within the
+    anchor's lateral strip (``rules.lateral_margin``: straight out, not diagonal), "in" also
+    needs the whole subject box inside the anchor's (``IN_TOLERANCE``), and the boxes are at
+    most ``max_gap`` apart. ``relations == SUPPORTS`` reads "anchor on subject".
+
+    Shapes:
+        subject: (M, 6), anchor: (M, 6) -> (M,) bool
+    """
+    subject, anchor = np.atleast_2d(subject), np.atleast_2d(anchor)
+    if relations == SUPPORTS:
+        ok = holds(("on",), anchor, subject)
+    else:
+        ok = holds(relations, subject, anchor)
+        if len(relations) == 1 and relations[0] in DIRECTIONAL:
+            ok &= lateral_margin(relations[0], subject, anchor) > 0
+        if "in" in relations:  # the whole box inside, not just its centre: a chair tucked under a table is not "in" it
+            ok &= np.all(subject[:, :3] >= anchor[:, :3] - IN_TOLERANCE, axis=1)
+            ok &= np.all(subject[:, 3:] <= anchor[:, 3:] + IN_TOLERANCE, axis=1)
+    return ok & (box_gap(subject, anchor) <= max_gap)
+
+
+def choose_spatial_facts(
+    config: EmulatedConfig, rng: np.random.Generator, facts: BuildingFacts, target: Node, distractors: Sequence[Node]
+) -> list[Fact]:
+    """1..``max_spatial_facts`` spatial facts of the target, each chosen to rule out the most distractors.
+
+    Greedy: the fact that the fewest remaining distractors satisfy, then, among facts whose anchor
+    names another concept, the one that leaves the fewest. Ties go to the fact asserting fewer
+    base relations (a diagonal only where it says more), then are broken at random.
+    """
+    options = facts.candidate_facts(target)
+    if not options:
+        return []
+    n = int(rng.integers(1, config.max_spatial_facts + 1))
+    satisfied = [facts.satisfied(f, distractors) for f in options]
+    chosen: list[int] = []
+    remaining = {d.key for d in distractors}
+    for _ in range(n):
+        used = {concept(facts.key_to[options[i].object].text) for i in chosen}
+        pick = [
+            i
+            for i in range(len(options))
+            if i not in chosen and concept(facts.key_to[options[i].object].text) not in used
+        ]
+        if not pick:
+            break
+        # fewest distractors left, then the simplest wording ("left of" over "in front of and to the left of")
+        cost = np.array([(len(remaining & satisfied[i]), len(options[i].relations)) for i in pick])
+        least = cost[np.lexsort((cost[:, 1], cost[:, 0]))[0]]
+        best = [pick[i] for i in np.flatnonzero(np.all(cost == least, axis=1))]
+        i = best[int(rng.integers(len(best)))]
+        chosen.append(i)
+        remaining &= satisfied[i]
+    return [options[i] for i in chosen]
+
+
+def choose_targets(
+    config: EmulatedConfig, rng: np.random.Generator, facts: BuildingFacts, relations: Sequence[Relation]
+) -> list[Node]:
+    """Targets in draw order: labels uniform among ambiguous labels, then an instance; agent-related first.
+
+    The first ``agent_target_share`` of the draws (as far as there are such objects) come from
+    objects an agent relates to, so that whole queries can name an agent.
+    """
+    by_label: dict[str, list[Node]] = {}
+    for o in facts.objects:
+        by_label.setdefault(o.text, []).append(o)
+    ambiguous = {label: items for label, items in by_label.items() if len(items) >= 2}
+    related = {r.object for r in relations}
+    order: list[Node] = []
+    taken: set[str] = set()
+    n_agent = int(round(config.agent_target_share * config.queries_per_building))
+    pools = [{lb: [o for o in items if o.key in related] for lb, items in ambiguous.items()}, ambiguous]
+    for pool_index, pool in enumerate(pools):
+        pool = {lb: list(items) for lb, items in pool.items() if items}
+        limit = n_agent if pool_index == 0 else None
+        count = 0
+        while pool and (limit is None or count < limit):
+            labels = sorted(pool)
+            label = labels[int(rng.integers(len(labels)))]
+            items = pool[label]
+            node = items.pop(int(rng.integers(len(items))))
+            if not items:
+                del pool[label]
+            if node.key in taken:
+                continue
+            taken.add(node.key)
+            order.append(node)
+            count += 1
+    return order
+
+
+def choose_context(
+    config: EmulatedConfig, rng: np.random.Generator, facts: BuildingFacts, target: Node, distractors: Sequence[Node]
+) -> list[Fact]:
+    """What a whole query adds to the spatial facts: the target's room and/or an agent relation.
+
+    The agent relation is the one that the fewest distractors share (ties at random); the room
+    is named always when there is no agent relation, else with ``region_share``. Empty when
+    the target has neither (it then gives no queries).
+    """
+    context: list[Fact] = []
+    agent_rels = facts.of_object.get(target.key, [])
+    if agent_rels:
+        scored = [
+            (len(facts.satisfied(Fact("abstract", r.subject, (r.predicate,), r.object), distractors)), i)
+            for i, r in enumerate(agent_rels)
+        ]
+        fewest = min(s for s, _ in scored)
+        best = [i for s, i in scored if s == fewest]
+        r = agent_rels[best[int(rng.integers(len(best)))]]
+        context.append(Fact("abstract", r.subject, (r.predicate,), target.key))
+    region = facts.region_of(target)
+    if region is not None and (not context or rng.random() < config.region_share):
+        context.insert(0, Fact("region", target.key, ("in",), region.key))
+    return context
