@@ -208,6 +208,7 @@ def run_benchmark(
         rng = np.random.default_rng(seed)
         spec = synthetic_scene(n, rng)
         rows.append(time_scene(spec, encoders, sample_queries(spec, queries, rng), config))
+    from ovsg.evaluation.parse_eval import load_benchmark
     from ovsg.evaluation.srp_eval import time_srp_batch
     from ovsg.parsing import time_offline_parse
 
@@ -221,6 +222,6 @@ def run_benchmark(
         "method": method,
         "seed": seed,
         "rows": rows,
-        "offline_parse": time_offline_parse(),
+        "offline_parse": time_offline_parse([case.query for case in load_benchmark()]),
         "srp_batch": srp,
     }

@@ -15,13 +15,10 @@ from collections.abc import Sequence
 from typing import Any
 
 from ovsg import __version__
-from ovsg.grounding.config import GroundingConfig, add_spatial_scorer_argument
-from ovsg.parsing import SceneVocabulary, parse_query
+from ovsg.grounding.config import GroundingConfig, add_method_argument, add_spatial_scorer_argument
+from ovsg.parsing import PARSERS, SceneVocabulary, parse_query
 
 log = logging.getLogger("ovsg")
-
-METHODS = ("likelihood", "jaccard", "simpson", "semantic", "gnn")
-PARSERS = ("offline", "llm")
 #: ``ovsg eval NAME``: each module has ``add_arguments(parser)`` and ``run(args) -> int`` and imports lazily.
 EVAL_COMMANDS: dict[str, str] = {
     "referit3d": "ovsg.evaluation.referit3d",
@@ -56,8 +53,8 @@ def build_parser() -> argparse.ArgumentParser:
         help="the query in English ('the cup on the table') or the DSL ('target @ cup; cup -- on -- table')",
     )
     ground.add_argument("--dsl", action="store_true", help="read the query as DSL (default: when it has 'target @')")
-    ground.add_argument("--parser", default="offline", choices=PARSERS, help="English query parser")
-    ground.add_argument("--method", default="likelihood", choices=METHODS)
+    ground.add_argument("--parser", default="offline", choices=PARSERS.names(), help="English query parser")
+    add_method_argument(ground)
     add_spatial_scorer_argument(ground)
     ground.add_argument(
         "--frame", default="world", choices=("world", "anchor"), help="frame of left/right/front/behind"
@@ -68,11 +65,11 @@ def build_parser() -> argparse.ArgumentParser:
     demo = sub.add_parser(
         "demo", parents=[common], help="ground the example queries on the bundled demo scene, baseline vs OVSG-L"
     )
-    demo.add_argument("--method", default="likelihood", choices=METHODS, help="method compared with the baseline")
+    add_method_argument(demo, help="method compared with the baseline")
 
     parse = sub.add_parser("parse", parents=[common], help="print the query graph (DSL) of an English query")
     parse.add_argument("query", metavar="QUERY", help="the query in English, e.g. 'the chair closest to the door'")
-    parse.add_argument("--parser", default="offline", choices=PARSERS, help="query parser")
+    parse.add_argument("--parser", default="offline", choices=PARSERS.names(), help="query parser")
     parse.add_argument("--scene", default=None, help="take agent and region names from this scene")
     parse.add_argument("--data-root", default=None, help="folder holding scannet/ (for --scene scannet:<id>)")
     parse.add_argument("--json", action="store_true")
@@ -126,11 +123,12 @@ def main(argv: Sequence[str] | None = None) -> int:
 def _ground(args: argparse.Namespace) -> int:
     import ovsg
 
+    # everything the user typed is checked before any encoder or checkpoint loads: a typo fails at once
     config = GroundingConfig(method=args.method, spatial_scorer=args.spatial_scorer, frame=args.frame, top_k=args.top_k)
-    spatial = ovsg.SPATIAL_SCORERS.get(config.spatial_scorer)()  # fail on a bad name before loading encoders
     spec = ovsg.load_scene_spec(args.scene, data_root=args.data_root)
     vocabulary = SceneVocabulary.from_spec(spec)
     query = parse_query(args.query, args.parser, vocabulary, dsl=True if args.dsl else None).star()
+    spatial = ovsg.SPATIAL_SCORERS.get(config.spatial_scorer)()
     results = ovsg.Grounder(spec.build(ovsg.EncoderSet.from_config()), config, spatial).ground(query)
     if args.json:
         doc = {

@@ -6,7 +6,7 @@ pyarrow) only when an encoder is built, so importing ``ovsg`` stays fast.
 
 from __future__ import annotations
 
-from ovsg.encoders.base import ENCODERS, TextEncoder, create_encoder, unit_rows
+from ovsg.encoders.base import ENCODERS, TextEncoder, create_encoder
 from ovsg.encoders.clip import ClipTextEncoder
 from ovsg.encoders.glove import GloveEncoder
 from ovsg.encoders.sentence import SentenceEncoder
@@ -18,5 +18,4 @@ __all__ = [
     "SentenceEncoder",
     "TextEncoder",
     "create_encoder",
-    "unit_rows",
 ]

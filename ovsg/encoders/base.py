@@ -76,13 +76,6 @@ class TextEncoder(ABC):
         return self.encode([text])[0]
 
 
-def unit_rows(x: np.ndarray) -> np.ndarray:
-    """Scale rows to unit norm; all-zero rows stay zero (an encoder that knows nothing)."""
-    x = np.asarray(x, dtype=np.float32)
-    norms = np.linalg.norm(x, axis=-1, keepdims=True)
-    return np.divide(x, norms, out=np.zeros_like(x), where=norms > 0)
-
-
 _INSTANCES: dict[tuple[type[TextEncoder], tuple[tuple[str, object], ...]], TextEncoder] = {}
 
 

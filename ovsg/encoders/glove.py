@@ -8,7 +8,8 @@ from pathlib import Path
 
 import numpy as np
 
-from ovsg.encoders.base import ENCODERS, TextEncoder, unit_rows
+from ovsg.encoders.base import ENCODERS, TextEncoder
+from ovsg.graph.vectors import unit_rows
 
 log = logging.getLogger(__name__)
 

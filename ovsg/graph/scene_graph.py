@@ -10,17 +10,40 @@ from __future__ import annotations
 
 import logging
 from collections import Counter
+from collections.abc import Sequence
 from dataclasses import dataclass, field
+from typing import Protocol
 
 import numpy as np
 
-from ovsg.encoders.base import unit_rows
-from ovsg.encoders.encoder_set import EncoderSet
 from ovsg.graph.box import box_problem, centers
 from ovsg.graph.predicates import canonical_predicate
 from ovsg.graph.types import node_type, relation_type
+from ovsg.graph.vectors import unit_rows
 
 log = logging.getLogger(__name__)
+
+
+class FeatureEncoder(Protocol):
+    """What the graph needs of a text encoder (``ovsg.encoders.TextEncoder`` is one)."""
+
+    encoder_id: str
+    dim: int
+
+    def encode(self, texts: Sequence[str]) -> np.ndarray: ...
+
+    def encode_one(self, text: str) -> np.ndarray: ...
+
+
+class GraphEncoders(Protocol):
+    """The encoders a scene graph and its queries share, by role (``ovsg.encoders.EncoderSet`` is one).
+
+    The graph layer sits below the encoders, so it names only what the graph and the engine call.
+    """
+
+    def for_node_type(self, type_name: str) -> FeatureEncoder: ...
+
+    def for_relation_type(self, type_name: str) -> FeatureEncoder: ...
 
 
 @dataclass(frozen=True, eq=False)
@@ -73,7 +96,7 @@ class SceneGraph:
         self,
         nodes: list[Node],
         relations: list[Relation],
-        encoders: EncoderSet,
+        encoders: GraphEncoders,
         name: str = "scene",
     ) -> None:
         if not nodes:

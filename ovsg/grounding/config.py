@@ -4,18 +4,28 @@ from __future__ import annotations
 
 import argparse
 from dataclasses import dataclass
-from typing import Literal
 
+from ovsg.scorers import SCORERS, ScorerParams
 from ovsg.spatial.frames import FrameName
+from ovsg.spatial.scorer import SPATIAL_SCORERS
 
-#: The graph scorers of ``ovsg.scorers.SCORERS`` that ship with ovsg.
-Method = Literal["likelihood", "jaccard", "simpson", "semantic", "gnn"]
+#: Settings that change what a ``MatchTable`` holds (the frame does not: distances stay distances);
+#: the engine records them in each table, and a learned scorer compares them with its training tables.
+MATCH_TABLE_SETTINGS = (
+    "spatial_scorer",
+    "relative_relations",
+    "candidate_margin",
+    "max_candidates",
+    "anchor_margin",
+    "neighbour_k",
+)
 
 
 @dataclass(frozen=True)
 class GroundingConfig:
-    #: Graph scorer: likelihood (OVSG-L), jaccard (OVSG-J), simpson (OVSG-S), semantic (no context), gnn (learned).
-    method: Method = "likelihood"
+    #: Graph scorer, a name in ``ovsg.scorers.SCORERS``: likelihood (OVSG-L), jaccard (OVSG-J),
+    #: simpson (OVSG-S), semantic (no context), gnn (learned).
+    method: str = "likelihood"
     #: Spatial scorer for spatial relations: "srp" (the trained SRP, checkpoints/srp/srp_base) or
     #: "rules" (the geometric baseline); the SRP is the default since it matched the rules on Sr3D.
     spatial_scorer: str = "srp"
@@ -28,12 +38,8 @@ class GroundingConfig:
     #: applies when one scene node matches the anchor's name best ("the curtain" presupposes one); with
     #: several equally named anchors (tables in every room) the relation must hold outright.
     relative_relations: bool = True
-    #: Likelihood temperatures: L = exp(-dist / sigma).
-    sigma_v: float = 1.0
-    sigma_e: float = 2.0
-    #: Match thresholds on distances for Jaccard / Szymkiewicz-Simpson.
-    eps_v: float = 0.35
-    eps_e: float = 0.5
+    #: The graph scorers' temperatures and match thresholds (the paper's sigma_v, sigma_e, eps_v, eps_e).
+    scoring: ScorerParams = ScorerParams()
     #: Candidates: nodes of the target's type within this distance of the best name match ...
     candidate_margin: float = 0.15
     #: ... at most this many.
@@ -45,9 +51,15 @@ class GroundingConfig:
     top_k: int = 5
 
     def __post_init__(self) -> None:
-        for name in ("sigma_v", "sigma_e", "eps_v", "eps_e"):
-            if not getattr(self, name) > 0:
-                raise ValueError(f"GroundingConfig.{name} must be positive, got {getattr(self, name)}")
+        # names are checked against the registries without importing what they name
+        for name, registry in (("method", SCORERS), ("spatial_scorer", SPATIAL_SCORERS)):
+            if getattr(self, name) not in registry:
+                raise ValueError(
+                    f"GroundingConfig.{name}: unknown {registry.kind} {getattr(self, name)!r}; "
+                    f"choose one of: {', '.join(registry.names())}"
+                )
+        if not isinstance(self.scoring, ScorerParams):
+            raise ValueError(f"GroundingConfig.scoring must be a ScorerParams, got {type(self.scoring).__name__}")
         for name in ("candidate_margin", "anchor_margin"):
             if getattr(self, name) < 0:
                 raise ValueError(f"GroundingConfig.{name} must be >= 0, got {getattr(self, name)}")
@@ -58,9 +70,23 @@ class GroundingConfig:
             raise ValueError(f"GroundingConfig.frame must be 'world' or 'anchor', got {self.frame!r}")
 
 
+    def match_table_settings(self) -> dict[str, object]:
+        """The settings recorded in every ``MatchTable`` (``MATCH_TABLE_SETTINGS``)."""
+        return {name: getattr(self, name) for name in MATCH_TABLE_SETTINGS}
+
+
+def add_method_argument(parser: argparse.ArgumentParser, help: str = "graph scorer") -> None:
+    """``--method``, its choices read from ``SCORERS``, defaulting to ``GroundingConfig``'s."""
+    default = GroundingConfig().method
+    parser.add_argument("--method", default=default, choices=SCORERS.names(), help=f"{help} (default: {default})")
+
+
 def add_spatial_scorer_argument(parser: argparse.ArgumentParser) -> None:
-    """``--spatial-scorer``, defaulting to ``GroundingConfig``'s, for every command that grounds."""
+    """``--spatial-scorer``, its choices read from ``SPATIAL_SCORERS``, defaulting to ``GroundingConfig``'s."""
     default = GroundingConfig().spatial_scorer
     parser.add_argument(
-        "--spatial-scorer", default=default, help=f"spatial relation scorer: srp or rules (default: {default})"
+        "--spatial-scorer",
+        default=default,
+        choices=SPATIAL_SCORERS.names(),
+        help=f"spatial relation scorer (default: {default})",
     )

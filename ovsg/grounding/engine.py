@@ -27,10 +27,9 @@ from ovsg.graph.predicates import canonical_predicate
 from ovsg.graph.scene_graph import Node, SceneGraph
 from ovsg.graph.types import relation_type
 from ovsg.grounding.config import GroundingConfig
-from ovsg.grounding.match_table import EdgePairs, MatchTable
 from ovsg.query.dsl import format_edge, parse_dsl
 from ovsg.query.graph import Neighbour, QueryGraph, QueryNode
-from ovsg.scorers.graph_scorers import SCORERS, ScoredCandidates
+from ovsg.scorers import SCORERS, EdgePairs, MatchTable, ScoredCandidates
 from ovsg.spatial.frames import WORLD_LOOK, look_for_anchor, to_frame
 from ovsg.spatial.keywords import UnknownPhraseError
 from ovsg.spatial.rules import between_fraction
@@ -92,7 +91,7 @@ class Grounder:
         graph = parse_dsl(query) if isinstance(query, str) else query
         star = graph.star()
         table = self.match_table(star)
-        scored = self.scorer(table, self.config)
+        scored = self.scorer(table, self.config.scoring)
         order = np.lexsort((table.candidates, table.target_dist, -scored.scores))
         k = top_k or self.config.top_k
         return [self._result(star, table, scored, int(i)) for i in order[:k]]
@@ -107,7 +106,7 @@ class Grounder:
             except UnknownPhraseError as err:  # one unreadable relation should not sink the whole query
                 log.warning("ignoring the relation %r: %s", format_edge(neighbour.edge), err)
                 ignored.append(f"{format_edge(neighbour.edge)}: {err}")
-        return MatchTable(candidates, target_dist, edges, ignored)
+        return MatchTable(candidates, target_dist, edges, ignored, self.config.match_table_settings())
 
     # ----------------------------------------------------------------- stage 1
     def _name_distances(self, name: str, type_name: str) -> tuple[np.ndarray, np.ndarray]:
@@ -292,7 +291,7 @@ class Grounder:
             "target": {
                 "query": f"{query.target.name} {{{query.target.type}}}",
                 "node_distance": _rounded(target_dist),
-                "node_likelihood": round(float(np.exp(-target_dist / cfg.sigma_v)), 4),
+                "node_likelihood": round(float(np.exp(-target_dist / cfg.scoring.sigma_v)), 4),
             },
             "edges": [],
         }
@@ -311,8 +310,8 @@ class Grounder:
                     relation=self._relation_label(edge, p),
                     node_distance=_rounded(nd),
                     edge_distance=_rounded(ed),
-                    node_likelihood=round(float(np.exp(-nd / cfg.sigma_v)), 4),
-                    edge_likelihood=round(float(np.exp(-ed / cfg.sigma_e)), 4),
+                    node_likelihood=round(float(np.exp(-nd / cfg.scoring.sigma_v)), 4),
+                    edge_likelihood=round(float(np.exp(-ed / cfg.scoring.sigma_e)), 4),
                 )
                 if len(matched) == 2:
                     entry["matched2"] = _node_ref(self.graph.nodes[matched[1]])

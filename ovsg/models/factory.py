@@ -25,6 +25,9 @@ from ovsg.registry import Registry, normalise_name
 log = logging.getLogger(__name__)
 
 MODELS: Registry[type[nn.Module]] = Registry("model architecture")
+# One file per architecture, imported on first use: the GNN needs torch_geometric, the SRP does not.
+MODELS.add_lazy("srp", "ovsg.models.srp")
+MODELS.add_lazy("gnn", "ovsg.models.gnn")
 CONFIG_DIR = Path(__file__).resolve().parent.parent / "model_configs"
 #: Version of the export layout; bumped when the card's meaning changes.
 FORMAT_VERSION = 1

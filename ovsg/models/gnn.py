@@ -20,7 +20,6 @@ from torch_geometric.utils import scatter, softmax
 
 from ovsg.models.factory import MODELS
 from ovsg.models.layers import MLP
-from ovsg.scorers.gnn_features import CAND_DIM, GROUP_DIM, PAIR_DIM
 
 
 class PairPooling(nn.Module):
@@ -68,10 +67,11 @@ class GNNScorerConfig:
     #: Rounds of star message passing (relations -> target).
     rounds: int = 1
     dropout: float = 0.0
-    #: Input widths; fixed by ``ovsg.scorers.gnn_features`` (a mismatch means another feature version).
-    pair_dim: int = PAIR_DIM
-    group_dim: int = GROUP_DIM
-    cand_dim: int = CAND_DIM
+    #: Input widths of ``ovsg.scorers.gnn_features`` (PAIR_DIM, GROUP_DIM, CAND_DIM; a test checks they agree,
+    #: and loading a checkpoint whose widths differ fails: that means another feature version).
+    pair_dim: int = 18
+    group_dim: int = 20
+    cand_dim: int = 8
     #: Inputs switched off (zeroed) for ablations: any of "node_dist", "edge_dist", "target_dist", "prior".
     drop_inputs: tuple[str, ...] = ()
 

@@ -13,13 +13,13 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Protocol
 
 import numpy as np
 import torch
 import torch.nn.functional as F
 from torch import Tensor, nn
 
-from ovsg.encoders.base import TextEncoder
 from ovsg.models.factory import MODELS
 from ovsg.models.layers import MLP
 
@@ -48,11 +48,19 @@ def normalise_pose(subject: Tensor, anchor: Tensor, scale: float) -> Tensor:
     return scale * torch.asinh(torch.cat(parts, dim=1) / scale)  # (M, 18), metres near the anchor
 
 
+class PhraseEncoder(Protocol):
+    """What the SRP needs of a text encoder (``ovsg.encoders.TextEncoder`` is one); models import no encoders."""
+
+    dim: int
+
+    def encode(self, texts: Sequence[str]) -> np.ndarray: ...
+
+
 #: Where the phrase goes in a phrase template.
 PHRASE_SLOT = "{phrase}"
 
 
-def phrase_features(encoder: TextEncoder, phrases: Sequence[str], templates: Sequence[str]) -> Tensor:
+def phrase_features(encoder: PhraseEncoder, phrases: Sequence[str], templates: Sequence[str]) -> Tensor:
     """Unit text features of relation phrases: the mean feature of each phrase set in every template.
 
     A sentence encoder places a bare fragment ("supported by", "just left of") by its surface
@@ -159,7 +167,7 @@ class SRPModel(nn.Module):
             raise ValueError("this SRP has no margin head (margin_outputs=0)")
         return self.margin_head(self.pose_encoder(pose))
 
-    def phrase_features(self, encoder: TextEncoder, phrases: Sequence[str]) -> Tensor:
+    def phrase_features(self, encoder: PhraseEncoder, phrases: Sequence[str]) -> Tensor:
         """``phrase_features`` with this model's templates. Shapes: returns (len(phrases), text_dim)"""
         return phrase_features(encoder, phrases, self.config.phrase_templates)
 

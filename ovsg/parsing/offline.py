@@ -44,6 +44,7 @@ import functools
 import logging
 import re
 import time
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -898,17 +899,14 @@ _RELATION_STARTS = (
 )
 
 
-def time_offline_parse(n: int = 200) -> dict[str, float | int]:
-    """Offline parse latency after loading: p50/p95 ms over ``n`` benchmark queries, result cache bypassed."""
-    from ovsg.evaluation.parse_eval import load_benchmark
-
-    if n < 1:
-        raise ValueError(f"time_offline_parse needs n >= 1 queries, got {n}")
+def time_offline_parse(queries: Sequence[str], n: int = 200) -> dict[str, float | int]:
+    """Offline parse latency after loading: p50/p95 ms over ``n`` parses cycling through ``queries``, cache bypassed."""
+    if n < 1 or not queries:
+        raise ValueError(f"time_offline_parse needs n >= 1 and a query, got n={n} and {len(queries)} queries")
     start = time.perf_counter()
     _nlp()
     _dictionary()
     load_s = time.perf_counter() - start
-    queries = [case.query for case in load_benchmark()]
     parse_uncached(queries[0])  # warm-up
     times = []
     for k in range(n):

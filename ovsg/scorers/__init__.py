@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from ovsg.scorers import gnn_scorer  # noqa: F401  (registers "gnn"; torch loads only when it scores)
-from ovsg.scorers.graph_scorers import SCORERS, GraphScorer, ScoredCandidates
+from ovsg.scorers.graph_scorers import SCORERS, GraphScorer, ScoredCandidates, ScorerParams
+from ovsg.scorers.match_table import EdgePairs, MatchTable
 
-__all__ = ["SCORERS", "GraphScorer", "ScoredCandidates"]
+__all__ = ["SCORERS", "EdgePairs", "GraphScorer", "MatchTable", "ScoredCandidates", "ScorerParams"]

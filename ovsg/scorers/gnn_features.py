@@ -19,7 +19,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ovsg.grounding.match_table import MatchTable
+from ovsg.scorers.graph_scorers import ScorerParams
+from ovsg.scorers.match_table import MatchTable
 
 PAIR_KINDS = ("pose", "between", "stated", "rank")
 RELATION_TYPES = ("spatial", "abstract", "superlative")
@@ -27,7 +28,7 @@ NODE_TYPES = ("object", "agent", "region")
 #: Clip for log-likelihoods (nats) so that one absurd pair cannot dominate a feature.
 LOG_CLIP = 30.0
 #: sigma_v, sigma_e of OVSG-L (METHOD.md); the prior is computed with exactly these.
-SIGMA_V, SIGMA_E = 1.0, 2.0
+SIGMA_V, SIGMA_E = ScorerParams().sigma_v, ScorerParams().sigma_e
 
 PAIR_DIM = 6 + 1 + len(PAIR_KINDS) + len(RELATION_TYPES) + len(NODE_TYPES) + 1
 GROUP_DIM = 9 + len(PAIR_KINDS) + len(RELATION_TYPES) + len(NODE_TYPES) + 1

@@ -11,30 +11,19 @@ from __future__ import annotations
 import logging
 import os
 import threading
-from dataclasses import asdict
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from ovsg.grounding.config import GroundingConfig
-from ovsg.grounding.match_table import MatchTable, segment_argmax
+from ovsg.resources import PACKAGED_CHECKPOINTS
 from ovsg.scorers.gnn_features import CAND_DIM, GROUP_DIM, PAIR_DIM, featurize
-from ovsg.scorers.graph_scorers import SCORERS, ScoredCandidates
+from ovsg.scorers.graph_scorers import SCORERS, ScoredCandidates, ScorerParams
+from ovsg.scorers.match_table import MatchTable, segment_argmax
 
-DEFAULT_CHECKPOINT = Path(__file__).resolve().parents[2] / "checkpoints" / "gnn" / "gnn_base.safetensors"
+DEFAULT_CHECKPOINT = PACKAGED_CHECKPOINTS / "gnn" / "gnn_base.safetensors"
 #: Bumped whenever ``gnn_features.featurize`` changes meaning; the card must carry the same.
 FEATURE_VERSION = 2
-
-#: Grounding settings that change what a MatchTable holds (the frame does not: distances stay distances).
-TABLE_SETTINGS = (
-    "spatial_scorer",
-    "relative_relations",
-    "candidate_margin",
-    "max_candidates",
-    "anchor_margin",
-    "neighbour_k",
-)
 
 log = logging.getLogger(__name__)
 _LOCK = threading.Lock()
@@ -74,12 +63,12 @@ def load_gnn(path: str | Path | None = None) -> Any:
         return model
 
 
-def _check_settings(model: Any, cfg: GroundingConfig) -> None:
-    """Warn once per setting when tables are built differently from the training tables."""
+def _check_settings(model: Any, table: MatchTable) -> None:
+    """Warn once per setting when a table is built differently from the training tables."""
     trained = getattr(model, "grounding", {})
-    now = asdict(cfg)
-    for name in TABLE_SETTINGS:
-        if name in trained and name in now and trained[name] != now[name] and (name, str(now[name])) not in _WARNED:
+    now = table.settings
+    for name in sorted(now):
+        if name in trained and trained[name] != now[name] and (name, str(now[name])) not in _WARNED:
             _WARNED.add((name, str(now[name])))
             log.warning(
                 "the gnn scorer was trained on tables with %s=%r, here %s=%r: its scores may be off "
@@ -109,10 +98,13 @@ def score_table(model: Any, table: MatchTable) -> tuple[np.ndarray, np.ndarray, 
 
 
 @SCORERS.register("gnn")
-def gnn(table: MatchTable, cfg: GroundingConfig) -> ScoredCandidates:
-    """Learned tau (``ovsg.models.gnn``); the explanation names each relation's highest-attention pair."""
+def gnn(table: MatchTable, params: ScorerParams) -> ScoredCandidates:
+    """Learned tau (``ovsg.models.gnn``); the explanation names each relation's highest-attention pair.
+
+    ``params`` are unused: the network learnt its own temperatures (its prior uses OVSG-L's defaults).
+    """
     model = load_gnn()
-    _check_settings(model, cfg)
+    _check_settings(model, table)
     scores, attention, _ = score_table(model, table)
     c = len(table.candidates)
     best_pair = []

@@ -11,9 +11,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ovsg.grounding.config import GroundingConfig
-from ovsg.grounding.match_table import MatchTable, segment_argmax
 from ovsg.registry import Registry
+from ovsg.scorers.match_table import MatchTable, segment_argmax
 
 
 @dataclass
@@ -24,12 +23,30 @@ class ScoredCandidates:
     best_pair: list[np.ndarray]
 
 
-GraphScorer = Callable[[MatchTable, GroundingConfig], ScoredCandidates]
+@dataclass(frozen=True)
+class ScorerParams:
+    """What a graph scorer reads besides the table: the paper's temperatures and match thresholds."""
+
+    #: Likelihood temperatures: L = exp(-dist / sigma).
+    sigma_v: float = 1.0
+    sigma_e: float = 2.0
+    #: Match thresholds on distances for Jaccard / Szymkiewicz-Simpson.
+    eps_v: float = 0.35
+    eps_e: float = 0.5
+
+    def __post_init__(self) -> None:
+        for name in ("sigma_v", "sigma_e", "eps_v", "eps_e"):
+            if not getattr(self, name) > 0:
+                raise ValueError(f"{name} must be positive, got {getattr(self, name)}")
+
+
+GraphScorer = Callable[[MatchTable, ScorerParams], ScoredCandidates]
 SCORERS: Registry[GraphScorer] = Registry("grounding method")
+SCORERS.add_lazy("gnn", "ovsg.scorers.gnn_scorer")  # the learned scorer; torch loads only when it scores
 
 
 @SCORERS.register("likelihood")
-def likelihood(table: MatchTable, cfg: GroundingConfig) -> ScoredCandidates:
+def likelihood(table: MatchTable, cfg: ScorerParams) -> ScoredCandidates:
     """OVSG-L: L(target) * prod_k max_j L(v_k, v_j) L(e_k, e_cj)."""
     c = len(table.candidates)
     scores = np.exp(-table.target_dist / cfg.sigma_v)
@@ -42,7 +59,7 @@ def likelihood(table: MatchTable, cfg: GroundingConfig) -> ScoredCandidates:
     return ScoredCandidates(scores, best_pair)
 
 
-def _matched_elements(table: MatchTable, cfg: GroundingConfig) -> tuple[np.ndarray, list[np.ndarray]]:
+def _matched_elements(table: MatchTable, cfg: ScorerParams) -> tuple[np.ndarray, list[np.ndarray]]:
     """|I|: query elements (nodes and edges) whose best distance is under eps, per candidate."""
     c = len(table.candidates)
     matched = (table.target_dist < cfg.eps_v).astype(np.float64)
@@ -64,21 +81,21 @@ def _query_size(table: MatchTable) -> float:
 
 
 @SCORERS.register("jaccard")
-def jaccard(table: MatchTable, cfg: GroundingConfig) -> ScoredCandidates:
+def jaccard(table: MatchTable, cfg: ScorerParams) -> ScoredCandidates:
     """OVSG-J: |I| / (|S_q| + |S_s| - |I|)."""
     matched, best_pair = _matched_elements(table, cfg)
     return ScoredCandidates(matched / (_query_size(table) + table.subgraph_sizes() - matched), best_pair)
 
 
 @SCORERS.register("simpson")
-def simpson(table: MatchTable, cfg: GroundingConfig) -> ScoredCandidates:
+def simpson(table: MatchTable, cfg: ScorerParams) -> ScoredCandidates:
     """OVSG-S (Szymkiewicz-Simpson overlap): |I| / min(|S_q|, |S_s|)."""
     matched, best_pair = _matched_elements(table, cfg)
     return ScoredCandidates(matched / np.minimum(_query_size(table), table.subgraph_sizes()), best_pair)
 
 
 @SCORERS.register("semantic")
-def semantic(table: MatchTable, cfg: GroundingConfig) -> ScoredCandidates:
+def semantic(table: MatchTable, cfg: ScorerParams) -> ScoredCandidates:
     """The context-free baseline (the paper's "OVIR-3D" row): the target's name match alone."""
     return ScoredCandidates(
         np.exp(-table.target_dist / cfg.sigma_v), [np.full(len(table.candidates), -1) for _ in table.edges]

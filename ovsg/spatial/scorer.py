@@ -49,6 +49,7 @@ class SpatialScorer(ABC):
 
 
 SPATIAL_SCORERS: Registry[type[SpatialScorer]] = Registry("spatial scorer")
+SPATIAL_SCORERS.add_lazy("srp", "ovsg.spatial.srp_scorer")  # the trained SRP; torch loads only when it is built
 
 
 def pragmatic_log_prior(

@@ -18,6 +18,7 @@ from typing import Any
 import numpy as np
 
 from ovsg.encoders.base import TextEncoder, create_encoder
+from ovsg.resources import PACKAGED_CHECKPOINTS
 from ovsg.spatial.phrases import load_phrase_table
 from ovsg.spatial.scorer import SPATIAL_SCORERS, SpatialScorer, is_comparative
 
@@ -26,7 +27,7 @@ log = logging.getLogger(__name__)
 #: Log-likelihood below which comparative SRP scores are tied (p = 0.001): a clearly false pair.
 LOG_FLOOR = float(np.log(1e-3))
 #: The exported default SRP (srp_base.safetensors + its srp_base.json card), committed with the repository.
-DEFAULT_CHECKPOINT = Path(__file__).resolve().parents[2] / "checkpoints" / "srp" / "srp_base.safetensors"
+DEFAULT_CHECKPOINT = PACKAGED_CHECKPOINTS / "srp" / "srp_base.safetensors"
 
 
 def canonical_phrase(phrase: str) -> str:

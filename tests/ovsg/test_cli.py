@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import re
 import subprocess
 import sys
 
@@ -57,14 +58,16 @@ def _run(*args: str) -> subprocess.CompletedProcess[str]:
         (["ground", "demo", "asdf qwer"], "asdf"),
         (["ground", "no/such/scene.json", QUERY], "does not exist"),
         (["ground", "scannet:scene9999_99", QUERY, "--data-root", "/nonexistent"], "objects.jsonl.gz"),
-        (["ground", "demo", "target @ cup; cup -- on -- shelf", "--spatial-scorer", "nope"], "unknown spatial scorer"),
+        (["ground", "demo", "target @ cup; cup -- on -- shelf", "--spatial-scorer", "nope"], "invalid choice: 'nope'"),
+        (["ground", "demo", "target @ cup; cup -- on -- shelf", "--method", "nope"], "invalid choice: 'nope'"),
     ],
 )
 def test_errors_are_one_line_with_exit_code_2(args, message):
     proc = _run(*args)
     assert proc.returncode == 2
     assert "Traceback" not in proc.stderr
-    lines = [line for line in proc.stderr.splitlines() if line.startswith("ovsg: error:")]
+    # "ovsg: error: ..." from ovsg, "ovsg ground: error: ..." from argparse (a bad choice, after the usage line)
+    lines = [line for line in proc.stderr.splitlines() if re.match(r"ovsg( \w+)?: error:", line)]
     assert len(lines) == 1 and message in lines[0]
 
 

@@ -118,3 +118,50 @@ def test_built_in_type_registries() -> None:
     assert RELATION_TYPES.get("ABSTRACT").encoder == "words"
     with pytest.raises(ValueError, match="unknown relation type 'magic'; choose one of: .*abstract"):
         RELATION_TYPES.get("magic")
+
+
+def test_lazy_entry_is_listed_and_imports_its_module_on_lookup(tmp_path, monkeypatch) -> None:
+    registry: Registry[type] = Registry("widget")
+    (tmp_path / "lazy_widget_module.py").write_text(
+        "from tests_registry_target import REGISTRY\n@REGISTRY.register('late one')\nclass Late: ...\n"
+    )
+    (tmp_path / "tests_registry_target.py").write_text("REGISTRY = None\n")
+    monkeypatch.syspath_prepend(str(tmp_path))
+    import tests_registry_target
+
+    monkeypatch.setattr(tests_registry_target, "REGISTRY", registry)
+    registry.add_lazy("late one", "lazy_widget_module")
+    assert "late-one" in registry and registry.names() == ["late-one"]
+    import sys
+
+    assert "lazy_widget_module" not in sys.modules
+    assert registry.get("Late_One").__name__ == "Late"
+    assert "lazy_widget_module" in sys.modules
+
+
+def test_lazy_module_that_does_not_register_is_an_error(tmp_path, monkeypatch) -> None:
+    registry: Registry[type] = Registry("widget")
+    (tmp_path / "registers_nothing.py").write_text("")
+    monkeypatch.syspath_prepend(str(tmp_path))
+    registry.add_lazy("ghost", "registers_nothing")
+    with pytest.raises(RuntimeError, match="did not register the widget 'ghost'"):
+        registry.get("ghost")
+
+
+def test_lazy_name_cannot_shadow_an_entry(scorers: Registry[type]) -> None:
+    name = scorers.names()[0]
+    with pytest.raises(ValueError, match="already registered"):
+        scorers.add_lazy(name, "some.module")
+
+
+def test_built_in_lazy_entries_are_listed_without_importing() -> None:
+    import subprocess
+    import sys
+
+    code = (
+        "import sys; from ovsg.scorers import SCORERS; from ovsg.spatial.scorer import SPATIAL_SCORERS\n"
+        "print('gnn' in SCORERS, 'srp' in SPATIAL_SCORERS, 'ovsg.scorers.gnn_scorer' in sys.modules, "
+        "'ovsg.spatial.srp_scorer' in sys.modules)"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert out.split() == ["True", "True", "False", "False"]

@@ -8,7 +8,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from ovsg.encoders import ENCODERS, GloveEncoder, unit_rows
+from ovsg.encoders import ENCODERS, GloveEncoder
+from ovsg.graph.vectors import unit_rows
 
 
 @pytest.fixture(scope="module")

@@ -47,5 +47,5 @@ def test_empty_string(minilm: SentenceEncoder) -> None:
 
 
 def test_missing_model_path(tmp_path: Path) -> None:
-    with pytest.raises(FileNotFoundError, match="nowhere"):
+    with pytest.raises(FileNotFoundError, match="not a sentence-transformers model folder"):
         SentenceEncoder(model_path=str(tmp_path / "nowhere"))

@@ -6,11 +6,11 @@ import numpy as np
 import pytest
 import torch
 
-from ovsg.grounding.match_table import EdgePairs, MatchTable
-from ovsg.models import create_model, export, load
+from ovsg.models import GNNScorerConfig, create_model, export, load
 from ovsg.models.factory import state_dicts_close
 from ovsg.query.graph import Neighbour, QueryEdge, QueryNode
 from ovsg.scorers.gnn_features import CAND_DIM, GROUP_DIM, PAIR_DIM, featurize
+from ovsg.scorers.match_table import EdgePairs, MatchTable
 
 
 def _neighbour(phrase: str, other: str, type_: str = "spatial", other_type: str = "object") -> Neighbour:
@@ -66,13 +66,12 @@ def test_feature_and_score_shapes() -> None:
 
 def test_untrained_model_is_ovsg_l() -> None:
     """With the zero-initialised head the score is log tau_L: the same ranking as the likelihood scorer."""
-    from ovsg.grounding.config import GroundingConfig
-    from ovsg.scorers.graph_scorers import likelihood
+    from ovsg.scorers.graph_scorers import ScorerParams, likelihood
 
     table = tiny_table(np.random.default_rng(1))
     torch.manual_seed(0)
     scores, _ = run(create_model("gnn_base").eval(), table)
-    tau = likelihood(table, GroundingConfig()).scores
+    tau = likelihood(table, ScorerParams()).scores
     ok = tau > 0  # a candidate with no pair for a relation: OVSG-L gives 0, the prior a clipped floor
     np.testing.assert_allclose(scores.numpy()[ok], np.log(tau[ok]), atol=1e-4)
     assert (scores.numpy()[~ok] < scores.numpy()[ok].min()).all()
@@ -142,3 +141,9 @@ def test_ablation_and_config_validation() -> None:
         create_model("gnn_base", drop_inputs=("colour",))
     with pytest.raises(ValueError, match="unknown config field"):
         create_model("gnn_base", width=3)
+
+
+def test_config_input_widths_are_the_featurizer_widths() -> None:
+    """The model file keeps literal widths (models import no scorers); they must be the featurizer's."""
+    config = GNNScorerConfig()
+    assert (config.pair_dim, config.group_dim, config.cand_dim) == (PAIR_DIM, GROUP_DIM, CAND_DIM)

@@ -271,6 +271,6 @@ def test_importing_ovsg_does_not_import_spacy() -> None:
 
 
 def test_time_offline_parse_reports_latency() -> None:
-    report = time_offline_parse(5)
+    report = time_offline_parse(["the cup on the table", "the chair closest to the door"], 5)
     assert report["queries"] == 5
     assert 0 < report["p50_ms"] <= report["p95_ms"]

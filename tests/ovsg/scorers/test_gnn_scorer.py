@@ -34,7 +34,7 @@ def test_gnn_is_registered() -> None:
 def test_scores_have_one_entry_per_candidate(demo_graph) -> None:
     grounder = Grounder(demo_graph, GroundingConfig(method="gnn"))
     table = grounder.match_table(parse_dsl(QUERIES[0][0]).star())
-    scored = SCORERS.get("gnn")(table, grounder.config)
+    scored = SCORERS.get("gnn")(table, grounder.config.scoring)
     assert scored.scores.shape == (len(table.candidates),)
     assert len(scored.best_pair) == len(table.edges)
     assert np.isfinite(scored.scores).all() and scored.scores.max() == pytest.approx(1.0)

@@ -8,7 +8,7 @@ scorer reduces these to one score per candidate without touching the scene again
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Literal
+from typing import Any, Literal
 
 import numpy as np
 
@@ -49,6 +49,9 @@ class MatchTable:
     edges: list[EdgePairs]
     #: Query relations left out because the scorer cannot read them, with the reason.
     ignored: list[str] = field(default_factory=list)
+    #: The settings the table was built with (spatial scorer, proposal limits; see
+    #: ``ovsg.grounding.config.MATCH_TABLE_SETTINGS``), so a learned scorer can tell its inputs moved.
+    settings: dict[str, Any] = field(default_factory=dict)
 
     def subgraph_sizes(self) -> np.ndarray:
         """|S_s| of each candidate's local subgraph: itself plus each distinct neighbour and its edge."""
