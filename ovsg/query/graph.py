@@ -205,25 +205,29 @@ class QueryGraph:
 
         An edge hangs from the first of its ends that the walk reaches, under the same rule
         as ``neighbours``: from its subject, or from its object when it has one object (a
-        "between" relation hangs only from its subject). An edge that would reach a node
-        already in the tree closes a cycle, and one that no walk from the target reaches is
-        not part of the target's description: both are left out and logged.
+        "between" relation hangs only from its subject). Several relations between a parent
+        and its child are all kept ("closest to the toilet and left of it"). An edge that
+        would reach a node already placed under another parent closes a cycle, and one that
+        no walk from the target reaches is not part of the target's description: both are
+        left out and logged.
         """
         branches: list[Branch] = []
-        placed = {self.target.key}
+        parent_of: dict[tuple[str, str, tuple[str, ...]], tuple[str, str, tuple[str, ...]] | None] = {
+            self.target.key: None
+        }
         unused = list(self.edges)
         queue: deque[tuple[QueryNode, int]] = deque([(self.target, 1)])
         while queue:
             parent, depth = queue.popleft()
             for branch in self._relations_of(parent, unused, depth):
                 unused.remove(branch.edge)
-                if any(child.key in placed for child in branch.children):
+                if any(parent_of.get(child.key, parent.key) != parent.key for child in branch.children):
                     log.warning("query edge '%s' closes a cycle; the tree leaves it out", _describe(branch.edge))
                     continue
                 branches.append(branch)
                 for child in branch.children:
-                    if child.key not in placed:
-                        placed.add(child.key)
+                    if child.key not in parent_of:
+                        parent_of[child.key] = parent.key
                         queue.append((child, depth + 1))
         for edge in unused:
             log.warning(

@@ -223,6 +223,12 @@ def test_tree_leaves_out_cycles_and_unconnected_edges(caplog: pytest.LogCaptureF
     assert "'lamp -- on -- desk' is not connected to the target 'cup'" in caplog.text
 
 
+def test_tree_keeps_several_relations_between_a_parent_and_its_child() -> None:
+    # "the towel closest to the toilet, left of it": two relations to one anchor are not a cycle
+    g = parse_dsl("target @ towel; towel -- closest to [superlative] -- toilet; towel -- left of -- toilet")
+    assert [b.edge for b in g.tree()] == list(g.edges)
+
+
 def test_an_anchor_of_between_does_not_hang_the_relation_from_itself() -> None:
     # "the lamp between the bed and the chair" describes the lamp, not the bed the query is about
     g = parse_dsl("target @ bed; lamp -- between -- bed & chair")
