@@ -14,9 +14,9 @@ import lightning as L
 import torch
 from torch_geometric.utils import scatter
 
-from ovsg.models import create_model
-from ovsg.models.gnn import GNNScorerModel
-from train.optim import adamw_warmup_cosine
+from ovsg.models.gnn import GNNScorerConfig, GNNScorerModel
+from train.optim import OptimConfig, adamw_warmup_cosine
+from train.run import primitive
 
 
 def listwise_loss(scores: torch.Tensor, query: torch.Tensor, label: torch.Tensor, n_queries: int) -> torch.Tensor:
@@ -38,27 +38,12 @@ def target_rank(scores: torch.Tensor, query: torch.Tensor, label: torch.Tensor) 
 
 
 class GNNScorerLitModule(L.LightningModule):
-    def __init__(
-        self,
-        preset: str = "gnn_base",
-        hidden: int | None = None,
-        layers: int | None = None,
-        rounds: int | None = None,
-        dropout: float | None = None,
-        drop_inputs: list[str] | None = None,
-        lr: float = 3e-3,
-        weight_decay: float = 0.05,
-        warmup: float = 0.05,
-        min_lr_ratio: float = 0.05,
-    ) -> None:
-        """Architecture = the preset (``ovsg/model_configs/<preset>.json``) with any non-null field overridden."""
+    def __init__(self, config: GNNScorerConfig, optim: OptimConfig) -> None:
+        """The dataclasses come from the run config once (``train.run``); hparams keep their plain values."""
         super().__init__()
-        self.save_hyperparameters()
-        arch = dict(hidden=hidden, layers=layers, rounds=rounds, dropout=dropout)
-        overrides: dict[str, Any] = {k: v for k, v in arch.items() if v is not None}
-        if drop_inputs:
-            overrides["drop_inputs"] = tuple(drop_inputs)
-        self.model: GNNScorerModel = create_model(preset, **overrides)  # type: ignore[assignment]
+        self.save_hyperparameters({"model": primitive(config), "optim": primitive(optim)})
+        self.model = GNNScorerModel(config)
+        self.optim = optim
         self._val: list[dict[str, torch.Tensor]] = []
 
     def _scores(self, batch: dict[str, torch.Tensor]) -> torch.Tensor:
@@ -100,4 +85,4 @@ class GNNScorerLitModule(L.LightningModule):
                     self.log(f"val/{name}/likelihood_top{k}", 100.0 * (prior[mask] < k).float().mean())
 
     def configure_optimizers(self) -> dict[str, Any]:
-        return adamw_warmup_cosine(self)
+        return adamw_warmup_cosine(self, self.optim)

@@ -1,10 +1,11 @@
-"""Train the Spatial Relationship Predictor: ``python train/srp.py [overrides]`` (configs/srp.yaml).
+"""Train the Spatial Relationship Predictor: ``python train/srp.py [overrides]`` (configs/srp/train.yaml).
 
-``train(cfg)`` does the work and returns its metrics; ``main`` is the thin Hydra shell.
-With no arguments this trains the default ``srp_base`` on 2 CPU threads, evaluates it on
-the packaged held-out pose pairs with the held-out phrasings, and exports
+``train(cfg)`` does the work and returns its metrics; ``main`` is the thin Hydra shell
+(``train.run.launch``). With no arguments this trains the default ``srp_base`` on one CPU thread,
+evaluates it on the packaged held-out pose pairs with the held-out phrasings, and exports
 ``checkpoints/srp/srp_base.safetensors`` and its card ``srp_base.json``. Lightning's resumable
-``.ckpt`` files stay in the Hydra run folder (``outputs/``).
+``.ckpt`` files stay in the Hydra run folder (``outputs/``). ``python -m train.srp`` from the
+repository root is the same command.
 
 Examples:
     python train/srp.py                                   # the default checkpoint
@@ -16,71 +17,54 @@ Examples:
 
 from __future__ import annotations
 
-import logging
-import os
-import platform
-import sys
-import time
 from dataclasses import asdict
-from pathlib import Path
-from typing import Any
+from functools import partial
+from typing import TYPE_CHECKING, Any
 
-ROOT = Path(__file__).resolve().parents[1]
-if str(ROOT) not in sys.path:  # train/ and data_synth/ are folders of the repository, not installed packages
-    sys.path.insert(0, str(ROOT))
-os.environ.setdefault("OVSG_REPO_ROOT", str(ROOT))
-os.environ.setdefault("HF_HUB_OFFLINE", "1")
-# Before torch loads OpenMP: idle threads sleep instead of spinning, which on a shared 2-core
-# machine made every 2-thread step several times slower than a 1-thread one.
-os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
+from omegaconf import DictConfig, OmegaConf
 
-import hydra  # noqa: E402
-from omegaconf import DictConfig, OmegaConf  # noqa: E402
-
-log = logging.getLogger("train.srp")
+if TYPE_CHECKING:
+    from train.run import Job
 
 
 def train(cfg: DictConfig) -> dict[str, Any]:
     """Fit, evaluate on held-out pairs and phrasings, export; returns the metrics (also in the card)."""
-    import lightning as L
-    import torch
+    from train.run import fit_and_export
+
+    return fit_and_export(cfg, prepare)
+
+
+def prepare(cfg: DictConfig) -> Job:
+    """The encoder, the SRP (its config from the preset and the run's fields) and the pose-pair data."""
     from hydra.utils import instantiate
 
-    import ovsg
+    from ovsg.encoders.base import create_encoder
+    from train.optim import OptimConfig
+    from train.run import Job, arch_config, dataclass_from
+    from train.srp_module import SRPLitModule, SRPLoss
+
+    optim = dataclass_from(OptimConfig, cfg.optim, "optim")
+    loss = dataclass_from(SRPLoss, cfg.loss, "loss")
+    encoder_spec = _encoder_spec(cfg)
+    encoder = create_encoder(encoder_spec["name"], **{k: v for k, v in encoder_spec.items() if k != "name"})
+    config = arch_config(cfg, text_dim=encoder.dim)
+    module = SRPLitModule(config, optim, loss)
+    # the phrase templates are the model's (its card): the data module encodes the phrases with them
+    datamodule = instantiate(cfg.data, encoder=encoder_spec, phrase_templates=list(config.phrase_templates))
+    return Job(module, datamodule, finish=partial(_evaluate, cfg, encoder, encoder_spec, datamodule))
+
+
+def _evaluate(
+    cfg: DictConfig, encoder: Any, encoder_spec: dict[str, str], datamodule: Any, model: Any
+) -> tuple[dict[str, Any], dict[str, float]]:
+    """The card's SRP sections, then the held-out evaluation of the fitted model through the scorer it exports as."""
     from data_synth import DATA_SYNTH_VERSION
     from data_synth.pose_pairs import GENERATOR
-    from ovsg.encoders.base import create_encoder
     from ovsg.evaluation.srp_report import DEFAULT_PAIRS, evaluate_scorer, load_eval_pairs
-    from ovsg.models import export
     from ovsg.spatial.srp_scorer import SRPScorer
-    from train.run import export_path, git_sha, start_run
 
-    started = time.perf_counter()
-    start_run(cfg)
-    encoder_spec = _encoder_spec(cfg)
-
-    encoder = create_encoder(encoder_spec["name"], **{k: v for k, v in encoder_spec.items() if k != "name"})
-    module = instantiate(cfg.model, text_dim=encoder.dim)
-    # the phrase templates are the model's (its card), the data module encodes the phrases with them
-    datamodule = instantiate(
-        cfg.data, encoder=encoder_spec, phrase_templates=list(module.model.config.phrase_templates)
-    )
-    callbacks = [instantiate(c) for c in (cfg.get("callbacks") or {}).values() if c is not None]
-    loggers = [instantiate(c) for c in (cfg.get("logger") or {}).values() if c is not None]
-    trainer = instantiate(cfg.trainer, callbacks=callbacks, logger=loggers or False)
-    for lg in loggers:
-        lg.log_hyperparams(OmegaConf.to_container(cfg, resolve=True))
-
-    trainer.fit(module, datamodule=datamodule)
-    fit_s = time.perf_counter() - started
-    metrics: dict[str, Any] = {k: round(float(v), 5) for k, v in trainer.callback_metrics.items()}
-
-    model = module.model.eval()
     table, heldout = datamodule.table, datamodule.heldout
-    card: dict[str, Any] = {
-        "experiment": cfg.name,
-        "tags": list(cfg.get("tags") or []),
-        "seed": int(cfg.seed),
+    sections: dict[str, Any] = {
         "preprocessing": {
             "pose": "ovsg.models.srp.normalise_pose: boxes in the pair's frame (frames.to_frame about the "
             "anchor's centre), every coordinate relative to the anchor's centre, "
@@ -95,13 +79,8 @@ def train(cfg: DictConfig) -> dict[str, Any]:
             "id": encoder.encoder_id,
             "dim": encoder.dim,
         },
-        "phrase_table": {"name": table.name, "version": table.version, "hash": table.hash, "phrases": len(table)},
-        "heldout_table": {
-            "name": heldout.name,
-            "version": heldout.version,
-            "hash": heldout.hash,
-            "phrases": len(heldout),
-        },
+        "phrase_table": _table_entry(table),
+        "heldout_table": _table_entry(heldout),
         "data_synth": {
             "generator": GENERATOR,
             "version": DATA_SYNTH_VERSION,
@@ -110,56 +89,26 @@ def train(cfg: DictConfig) -> dict[str, Any]:
             "augment": asdict(datamodule.augment_config),
         },
     }
-    scorer = SRPScorer.from_model(model, encoder, card)
-    pairs = load_eval_pairs(cfg.eval.pairs or DEFAULT_PAIRS, cfg.eval.limit)
-    doc = evaluate_scorer(scorer, pairs, heldout).to_dict()
-    metrics.update(
-        {
-            "heldout/acc": doc["accuracy"],
-            "heldout/balanced_acc": doc["balanced_accuracy"],
-            "heldout/auroc": doc["auroc"],
-            "train_phrases/acc": doc["train_phrases"]["accuracy"],
-            "train_phrases/auroc": doc["train_phrases"]["auroc"],
-        }
-    )
-    for lg in loggers:
-        lg.log_metrics({k: v for k, v in metrics.items() if k.startswith(("heldout/", "train_phrases/"))})
-        lg.finalize("success")
-    total_s = time.perf_counter() - started
-    card.update(
-        eval_pairs=doc["pairs"],
-        training={
-            "epochs": trainer.current_epoch,
-            "steps": trainer.global_step,
-            "batch_size": datamodule.batch_size,
-            "threads": torch.get_num_threads(),
-            "fit_seconds": round(fit_s, 1),
-            "total_seconds": round(total_s, 1),
-        },
-        versions={
-            "ovsg": ovsg.__version__,
-            "torch": torch.__version__,
-            "lightning": L.__version__,
-            "python": platform.python_version(),
-        },
-        git_sha=git_sha(),
-        metrics={
-            **metrics,
-            "heldout": {k: doc[k] for k in ("accuracy", "balanced_accuracy", "auroc", "per_relation", "per_frame")},
-            "train_phrases": doc["train_phrases"],
-        },
-    )
-    if cfg.export:
-        log.info("exported to %s", export(model, export_path(cfg), card))
-    log.info(
-        "held-out phrasings: accuracy %.2f%% AUROC %.4f; training phrasings: accuracy %.2f%%; %.0f s",
-        doc["accuracy"],
-        doc["auroc"],
-        doc["train_phrases"]["accuracy"],
-        total_s,
-    )
-    metrics["total_seconds"] = round(total_s, 1)
-    return metrics
+    scorer = SRPScorer.from_model(model, encoder, sections)
+    report = evaluate_scorer(scorer, load_eval_pairs(cfg.eval.pairs or DEFAULT_PAIRS, cfg.eval.limit), heldout)
+    doc = report.to_dict()
+    sections["evaluation"] = {
+        "pairs": report.pairs,
+        "heldout": {k: doc[k] for k in ("accuracy", "balanced_accuracy", "auroc", "per_relation", "per_frame")},
+        "train_phrases": report.train_phrases,
+    }
+    metrics = {
+        "heldout/acc": report.accuracy,
+        "heldout/balanced_acc": report.balanced_accuracy,
+        "heldout/auroc": report.auroc,
+        "train_phrases/acc": report.train_phrases["accuracy"],
+        "train_phrases/auroc": report.train_phrases["auroc"],
+    }
+    return sections, metrics
+
+
+def _table_entry(table: Any) -> dict[str, Any]:
+    return {"name": table.name, "version": table.version, "hash": table.hash, "phrases": len(table)}
 
 
 def _encoder_spec(cfg: DictConfig) -> dict[str, str]:
@@ -175,12 +124,15 @@ def _encoder_spec(cfg: DictConfig) -> dict[str, str]:
     return {str(k): "" if v is None else str(v) for k, v in spec.items()}
 
 
-@hydra.main(version_base="1.3", config_path=str(ROOT / "configs"), config_name="srp")
-def main(cfg: DictConfig) -> float | None:
-    metrics = train(cfg)
-    value = metrics.get(cfg.get("optimized_metric") or "")
-    return None if value is None else float(value)
+def main() -> None:
+    from train.run import launch
+
+    launch("srp", train)
 
 
 if __name__ == "__main__":
+    if __spec__ is None:  # `python train/srp.py`: train/ is first on sys.path, so its sibling run.py imports
+        from run import relaunch_as_module
+
+        relaunch_as_module("train.srp")
     main()

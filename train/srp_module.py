@@ -8,6 +8,7 @@ pair (the relations come from the rules, in the pair's frame). The pose goes thr
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import Any
 
 import lightning as L
@@ -15,9 +16,9 @@ import torch
 import torch.nn.functional as F
 
 from ovsg.evaluation.srp_report import binary_auroc
-from ovsg.models import create_model
-from ovsg.models.srp import SRPModel
-from train.optim import adamw_warmup_cosine
+from ovsg.models.srp import SRPConfig, SRPModel
+from train.optim import OptimConfig, adamw_warmup_cosine
+from train.run import primitive
 
 
 def phrase_targets(relations: torch.Tensor, masks: torch.Tensor) -> torch.Tensor:
@@ -29,47 +30,23 @@ def phrase_targets(relations: torch.Tensor, masks: torch.Tensor) -> torch.Tensor
     return (hits == masks.sum(dim=1).float()).float()
 
 
-class SRPLitModule(L.LightningModule):
-    def __init__(
-        self,
-        preset: str = "srp_base",
-        text_dim: int = 384,
-        hidden: int | None = None,
-        pose_layers: int | None = None,
-        text_layers: int | None = None,
-        head_hidden: int | None = None,
-        head_layers: int | None = None,
-        dropout: float | None = None,
-        pose_scale: float | None = None,
-        margin_outputs: int | None = None,
-        phrase_templates: list[str] | None = None,
-        margin_weight: float = 0.5,
-        margin_clip: float = 1.0,
-        lr: float = 5e-3,
-        weight_decay: float = 0.01,
-        warmup: float = 0.03,
-        min_lr_ratio: float = 0.02,
-    ) -> None:
-        """Architecture = the preset (``ovsg/model_configs/<preset>.json``) with any non-null field overridden.
+@dataclass(frozen=True)
+class SRPLoss:
+    """BCE plus ``margin_weight`` times the regression of the base relations' margins, clipped to
+    +-``margin_clip`` metres (a dense signal for the pose encoder); ``loss:`` in configs/srp/train.yaml."""
 
-        ``text_dim`` is set by the trainer from the text encoder. ``margin_weight`` weighs the auxiliary
-        regression of the base relations' margins (clipped to +-``margin_clip`` metres) against the BCE.
-        """
+    margin_weight: float
+    margin_clip: float
+
+
+class SRPLitModule(L.LightningModule):
+    def __init__(self, config: SRPConfig, optim: OptimConfig, loss: SRPLoss) -> None:
+        """The dataclasses come from the run config once (``train.run``); hparams keep their plain values."""
         super().__init__()
-        self.save_hyperparameters()
-        arch = dict(
-            hidden=hidden,
-            pose_layers=pose_layers,
-            text_layers=text_layers,
-            head_hidden=head_hidden,
-            head_layers=head_layers,
-            dropout=dropout,
-            pose_scale=pose_scale,
-            margin_outputs=margin_outputs,
-            phrase_templates=phrase_templates,
-        )
-        overrides = {k: v for k, v in arch.items() if v is not None}
-        self.model: SRPModel = create_model(preset, text_dim=text_dim, **overrides)  # type: ignore[assignment]
+        self.save_hyperparameters({"model": primitive(config), "optim": primitive(optim), "loss": primitive(loss)})
+        self.model = SRPModel(config)
+        self.optim = optim
+        self.loss = loss
         self._val: list[tuple[torch.Tensor, torch.Tensor]] = []
 
     def _logits_targets(self, batch: dict[str, torch.Tensor]) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
@@ -81,10 +58,10 @@ class SRPLitModule(L.LightningModule):
         pose, logits, target = self._logits_targets(batch)
         bce = F.binary_cross_entropy_with_logits(logits, target)
         loss = bce
-        if self.hparams.margin_weight > 0 and self.model.margin_head is not None:
-            clip = self.hparams.margin_clip
+        if self.loss.margin_weight > 0 and self.model.margin_head is not None:
+            clip = self.loss.margin_clip
             margin = F.smooth_l1_loss(self.model.margins(pose), batch["margins"].clamp(-clip, clip), beta=0.02)
-            loss = bce + self.hparams.margin_weight * margin
+            loss = bce + self.loss.margin_weight * margin
             self.log("train/margin_loss", margin)
         acc = 100.0 * ((logits > 0).float() == target).float().mean()
         self.log("train/loss", loss, prog_bar=True)
@@ -107,4 +84,4 @@ class SRPLitModule(L.LightningModule):
         self.log("val/auroc", binary_auroc(logits.numpy(), target.numpy().astype(bool)))
 
     def configure_optimizers(self) -> dict[str, Any]:
-        return adamw_warmup_cosine(self)
+        return adamw_warmup_cosine(self, self.optim)

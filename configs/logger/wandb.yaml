@@ -2,7 +2,7 @@
 # To log online: logger.wandb.offline=false (after `wandb login`).
 wandb:
   _target_: lightning.pytorch.loggers.wandb.WandbLogger
-  project: ovsg-srp
+  project: ovsg-${task}
   name: ${name}
   save_dir: ${paths.output_dir}
   offline: true

@@ -1,4 +1,4 @@
-"""fast_dev_run of every SRP experiment end to end (tiny data), determinism, and a Hydra multirun."""
+"""fast_dev_run of every SRP experiment end to end (tiny data), its card's recipe, determinism, a Hydra multirun."""
 
 from __future__ import annotations
 
@@ -9,16 +9,12 @@ import sys
 from pathlib import Path
 
 import pytest
-from hydra import compose, initialize_config_dir
-from hydra.core.hydra_config import HydraConfig
-from omegaconf import DictConfig
+from omegaconf import DictConfig, OmegaConf
 
 from ovsg.scenes.scannet import default_data_root
+from train.run import CONFIG_DIR, ROOT, compose, training_config_from_card
 
-ROOT = Path(__file__).resolve().parents[2]
-CONFIG_DIR = ROOT / "configs"
-#: configs/ is shared with other trainers (gnn_*): the SRP's experiments are srp_*.
-EXPERIMENTS = sorted(p.stem for p in (CONFIG_DIR / "experiment").glob("srp_*.yaml"))
+EXPERIMENTS = sorted(p.stem for p in (CONFIG_DIR / "srp" / "experiment").glob("*.yaml"))
 HAVE_SCANNET = (default_data_root() / "scannet" / "objects.jsonl.gz").is_file()
 #: Without the shared ScanNet data, the small builtin box table stands in.
 DATA = [] if HAVE_SCANNET else ["data.box_stats=builtin"]
@@ -31,14 +27,7 @@ TINY_CLIP_CONFIG = {
 
 
 def compose_srp(overrides: list[str], tmp_path: Path) -> DictConfig:
-    with initialize_config_dir(config_dir=str(CONFIG_DIR), version_base="1.3"):
-        cfg = compose(
-            "srp",
-            overrides=[f"paths.output_dir={tmp_path}", "threads=1", "eval.limit=256", *DATA, *overrides],
-            return_hydra_config=True,
-        )
-    HydraConfig().set_config(cfg)
-    return cfg
+    return compose("srp", [f"paths.output_dir={tmp_path}", "threads=1", "eval.limit=256", *DATA, *overrides])
 
 
 @pytest.fixture(scope="module")
@@ -70,9 +59,25 @@ def test_fast_dev_run(experiment: str, tmp_path: Path, request: pytest.FixtureRe
     card = json.loads(export.with_suffix(".json").read_text())
     assert card["experiment"] == experiment and card["seed"] == 0
     assert card["text_encoder"]["name"] == ("clip" if experiment == "srp_clip" else "minilm")
-    assert {"phrase_table", "data_synth", "versions", "git_sha", "metrics"} <= set(card)
+    assert {"phrase_table", "data_synth", "evaluation", "recipe", "versions", "git_sha", "metrics"} <= set(card)
+    assert card["training"]["optim"] == OmegaConf.to_container(cfg.optim)
+    assert card["training"]["loss"] == OmegaConf.to_container(cfg.loss)
+    assert card["data_synth"]["augment"]["fillers"] is False  # the debug config's
     scorer = SRPScorer(export)  # the export loads back, card checks included
     assert scorer.score("left of", [[0, 0, 0, 1, 1, 1]], [[2, 0, 0, 3, 1, 1]]).shape == (1,)
+    rebuilt = training_config_from_card(card)  # the card alone rebuilds the run's config
+    assert OmegaConf.to_container(rebuilt) == OmegaConf.to_container(cfg)
+
+
+def test_a_card_whose_configs_changed_is_refused(tmp_path: Path) -> None:
+    from train.run import recipe
+
+    card = {"recipe": recipe(compose_srp([], tmp_path)), "git_sha": "0123abc"}
+    card["recipe"]["config"]["optim"]["lr"] = 0.1
+    with pytest.raises(ValueError, match=r"configs have changed since this card was written \(optim.lr\).*0123abc"):
+        training_config_from_card(card)
+    with pytest.raises(ValueError, match="no recipe"):
+        training_config_from_card({"git_sha": "0123abc"})
 
 
 def test_runs_are_deterministic_for_a_seed(tmp_path: Path) -> None:
@@ -98,8 +103,9 @@ def test_missing_clip_checkpoint_fails_clearly(tmp_path: Path) -> None:
 
 @pytest.mark.slow
 def test_multirun_sweep(tmp_path: Path) -> None:
-    """The README's sweep: two jobs, each exporting inside its own run folder."""
-    env = {**os.environ, "OVSG_REPO_ROOT": str(ROOT)}
+    """The README's sweep, run as the README runs it (a script, from another folder): two jobs, each exporting
+    inside its own run folder. The sweep is what is tested: the builtin box table and the bare phrase keep
+    the new process's data and phrase encoding small."""
     cmd = [
         sys.executable,
         str(ROOT / "train" / "srp.py"),
@@ -108,10 +114,15 @@ def test_multirun_sweep(tmp_path: Path) -> None:
         "model.hidden=32,64",
         "debug=fdr",
         "eval.limit=128",
+        "data.box_stats=builtin",
+        'model.phrase_templates=["{phrase}"]',
         f"hydra.sweep.dir={tmp_path}",
-        *DATA,
     ]
-    out = subprocess.run(cmd, capture_output=True, text=True, timeout=600, env=env, cwd=ROOT)
+    env = {k: v for k, v in os.environ.items() if k not in ("OVSG_REPO_ROOT", "PYTHONPATH")}
+    out = subprocess.run(cmd, capture_output=True, text=True, timeout=600, env=env, cwd=tmp_path)
     assert out.returncode == 0, out.stderr[-3000:]
     cards = sorted(tmp_path.glob("*/srp_base.json"))
-    assert [json.loads(c.read_text())["model"]["hidden"] for c in cards] == [32, 64]
+    docs = [json.loads(c.read_text()) for c in cards]
+    assert [d["model"]["hidden"] for d in docs] == [32, 64]
+    assert [d["recipe"]["overrides"][1] for d in docs] == ["model.hidden=32", "model.hidden=64"]
+    assert all(d["model"]["phrase_templates"] == ["{phrase}"] for d in docs)

@@ -1,5 +1,5 @@
 # @package _global_
-# Shared by the GNN debug configs: tiny data (a few train-split buildings), no logger, and the
+# Shared by the GNN's debug configs: tiny data (a few train-split buildings), no logger, and the
 # export goes inside the run folder so a debug run never touches checkpoints/.
 logger: null
 callbacks:

@@ -1,7 +1,7 @@
 # @package _global_
-# A few batches per epoch, two epochs (python train/gnn.py debug=gnn_limit).
+# A few batches per epoch, two epochs (python train/gnn.py debug=limit).
 defaults:
-  - gnn_default
+  - default
 trainer:
   max_epochs: 2
   limit_train_batches: 4

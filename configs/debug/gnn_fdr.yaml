@@ -1,6 +1,0 @@
-# @package _global_
-# fast_dev_run: one training and one validation batch end to end (python train/gnn.py debug=gnn_fdr).
-defaults:
-  - gnn_default
-trainer:
-  fast_dev_run: true
