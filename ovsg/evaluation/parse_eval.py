@@ -1,4 +1,4 @@
-"""Parse benchmark: exact-graph and per-element accuracy of a query parser on written English queries.
+"""Parse benchmarks: exact-graph and per-element accuracy of a query parser on written queries and real sentences.
 
 Two benchmarks. ``bundled`` (the default, ``ovsg/data/parse_benchmark_v1.jsonl``): written
 queries, each ``{"query", "expected" (DSL), "style", "split"}``. ``real``
