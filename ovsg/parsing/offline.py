@@ -49,9 +49,9 @@ from dataclasses import dataclass
 from typing import Any
 
 from ovsg.parsing import lexicon as lx
-from ovsg.parsing.base import PARSERS, QueryParser
+from ovsg.parsing.base import PARSERS, ParsedQuery, QueryParser
 from ovsg.parsing.vocabulary import SceneVocabulary
-from ovsg.query.graph import QueryEdge, QueryGraph, QueryNode
+from ovsg.query.graph import QueryEdge, QueryGraph, QueryNode, Viewpoint
 
 log = logging.getLogger(__name__)
 
@@ -131,16 +131,25 @@ class OfflineParser(QueryParser):
     """Grammar over spaCy tags; no network, no GPU, about 5 ms a query after loading."""
 
     def parse(self, text: str, vocabulary: SceneVocabulary | None = None) -> QueryGraph:
+        return self.parse_with_report(text, vocabulary).graph
+
+    def parse_with_report(self, text: str, vocabulary: SceneVocabulary | None = None) -> ParsedQuery:
+        """The best query graph the grammar can read, and what it could not (also logged as a warning)."""
         return _parse_cached(text, vocabulary or SceneVocabulary())
 
 
 @functools.lru_cache(maxsize=2048)
-def _parse_cached(text: str, vocabulary: SceneVocabulary) -> QueryGraph:
-    return parse_uncached(text, vocabulary)
+def _parse_cached(text: str, vocabulary: SceneVocabulary) -> ParsedQuery:
+    return read_query(text, vocabulary)
 
 
 def parse_uncached(text: str, vocabulary: SceneVocabulary | None = None) -> QueryGraph:
     """Parse without the result cache (what ``time_offline_parse`` measures)."""
+    return read_query(text, vocabulary).graph
+
+
+def read_query(text: str, vocabulary: SceneVocabulary | None = None) -> ParsedQuery:
+    """Read one query (no result cache); ``ValueError`` only when it names nothing to look for."""
     if not isinstance(text, str) or not text.strip():
         raise ValueError("the query is empty; say what to find, e.g. 'the cup on the kitchen table'")
     clean = text.replace("\u2019", "'").replace("\u2018", "'").strip()
@@ -190,8 +199,16 @@ def _check_known_words(text: str, tokens: list[_Tok], vocabulary: SceneVocabular
 _Repeat = tuple[QueryNode, str, bool]
 
 
-#: Words a viewpoint clause may run on after its object before the comma that ends it.
-VIEWPOINT_TAIL = 10
+#: A viewer clause: opening words, the viewer, verbs of standing and of facing, words before the entity.
+_VIEW_OPENERS = frozenset({"when", "if", "while", "as", "once", "whenever", "of"})  # "of" is a common "if" typo
+_VIEWER_WORDS = frozenset({"you", "one", "i", "we", "are", "am", "were", "is", "was", "be", "'re", "re", "currently"})
+_STAND_VERBS = frozenset({"standing", "stand", "stands", "sitting", "sit", "positioned", "entering", "enter"})
+_FACE_VERBS = frozenset({"facing", "face", "faces", "faced", "looking", "look", "looks", "viewing", "view", "turned"})
+#: Parts of an entity a viewer stands at ("the middle of the room", "the foot of the bed").
+_PART_WORDS = frozenset({"middle", "center", "centre", "side", "end", "corner", "front", "back", "foot", "head"})
+#: Words before "one" that pick the referent rather than describe it ("the correct one", "the same one").
+_SELECTION_WORDS = frozenset({"correct", "right", "target", "desired", "chosen", "proper", "same", "only", "one"})
+_VIEW_PREPOSITIONS = frozenset({"at", "toward", "towards", "to", "into", "directly", "straight", "over", "on"})
 
 
 class _Reader:
@@ -214,20 +231,51 @@ class _Reader:
         self.edges: list[QueryEdge] = []
         self.mentions: list[QueryNode] = []
         self.ignored: list[_Tok] = []
+        #: What could not be read, besides ignored words: relations the graph cannot hold and the like.
+        self.unread: list[str] = []
+        self.viewpoint: Viewpoint | None = None
+        #: Plural mentions, latest last: what "the one" stands for when no group names it.
+        self.kinds: list[QueryNode] = []
 
     # ------------------------------------------------------------------ top level
-    def read(self) -> QueryGraph:
+    def read(self) -> ParsedQuery:
         while self.i < len(self.toks):
             self._sentence()
+        if self.target is None:
+            self._fall_back()
         if self.target is None:
             raise ValueError(
                 f"could not find what to look for in {self.text!r}: it names no object, agent or region to "
                 "ground; say e.g. 'the chair closest to the door'"
             )
         content = [t.text for t in self.ignored if t.tag[:2] in {"NN", "JJ", "VB"}]
-        if content:
-            log.warning("offline parser: ignored the word(s) %s of %r", ", ".join(map(repr, content)), self.text)
-        return QueryGraph(self.target, tuple(self.edges))
+        unread = [*self.unread, *(f"word '{w}'" for w in content)]
+        if unread:
+            log.warning("offline parser: could not read %s of %r", "; ".join(unread), self.text)
+        return ParsedQuery(QueryGraph(self.target, tuple(self.edges), self.viewpoint), tuple(unread))
+
+    def _fall_back(self) -> None:
+        """No sentence had the shape of a description: take the first noun phrase that names a thing.
+
+        Preference: a name the scene holds, then any object, then an agent or region; the
+        relations after it are read as usual. What was skipped is reported as unread.
+        """
+        found: list[tuple[int, int, _Mention]] = []
+        for start in range(len(self.toks)):
+            self.i = start
+            mention = self._noun_phrase()
+            if mention is not None and mention.node.name != "one":
+                rank = 0 if mention.node.name in self.vocab.objects else 1 if mention.node.type == "object" else 2
+                found.append((rank, start, mention))
+        if not found:
+            return
+        _, start, mention = min(found, key=lambda f: (f[0], f[1]))
+        self.i, self.ignored = start, [t for t in self.ignored if self.toks.index(t) < start]
+        self._noun_phrase()
+        self.target = mention.node
+        self._after_noun_phrase(mention)
+        self._modifiers(mention.node)
+        self.unread.append(f"the sentence shape (the target '{mention.node.name}' was taken as the first thing named)")
 
     def _sentence(self) -> None:
         if self.target is None:
@@ -280,27 +328,62 @@ class _Reader:
             return False
         return not (tok.title and not tok.initial)  # a name inside the sentence is no filler
 
-    def _viewpoint(self) -> None:
-        """Drop "looking at the front of the sofa," (the sofa stays available as "it")."""
-        end = self._longest(lx.VIEWPOINT, self.i)
-        if end is None:
-            return
-        save, self.i = self.i, end
-        mention = self._noun_phrase()
-        comma = self._comma_within(self.i, VIEWPOINT_TAIL) if mention is not None else None
-        if comma is None:
-            self.i = save
-            return
-        self.mentions.append(mention.node)
-        self.i = comma + 1
-        self._skip_fillers()
+    def _viewpoint(self) -> bool:
+        """Read a viewer clause into ``self.viewpoint``: where the speaker stands and what they face.
 
-    def _comma_within(self, i: int, n: int) -> int | None:
-        """The first comma at or after ``i`` within ``n`` words ("facing the couch from the side you sit on it,")."""
-        for k in range(i, min(i + n + 1, len(self.words))):
-            if self._at_word(k, ","):
-                return k
-        return None
+        "Facing the sinks,", "when standing in the middle of the room facing the cups,", "if you
+        are standing at the door looking at the windows", "looking at the front of the sofa,".
+        The clause ends at a comma or where the description starts ("... the cups the correct
+        one is"); its entities stay available as "it" and as the kind of "the one".
+        """
+        save = self.i
+        i = self.i + (self.words[self.i] in _VIEW_OPENERS) if self.i < len(self.words) else self.i
+        while i < len(self.words) and self.words[i] in _VIEWER_WORDS:
+            i += 1
+        position, facing, self.i = None, None, i
+        while self.i < len(self.words):
+            word = self.words[self.i]
+            if word in _FACE_VERBS:
+                self.i += 1
+                facing = self._viewed_entity() or facing
+            elif word in _STAND_VERBS or (word == "from" and position is None):
+                self.i += 1 + (word in _STAND_VERBS and self._at_word(self.i + 1, "from"))
+                position = self._viewed_entity(spatial=True) or position
+            elif word in {"and", ","} and self.i + 1 < len(self.words) and self.words[self.i + 1] in _FACE_VERBS:
+                self.i += 1
+            else:
+                break
+        if position is None and facing is None:
+            self.i = save
+            return False
+        if position is not None and facing is not None and position.key == facing.key:
+            position = None  # "standing in front of the desk facing the desk": one entity, faced
+        self.viewpoint = Viewpoint(position, facing)
+        if self._at_word(self.i, ","):
+            self.i += 1
+        self._skip_fillers()
+        return True
+
+    def _viewed_entity(self, spatial: bool = False) -> QueryNode | None:
+        """The entity after a viewer verb: "at the white table", "towards the front of the bed", "the cups"."""
+        found = self._spatial_at(self.i) if spatial else None
+        if found is not None:
+            self.i = found[1]
+        while self.i < len(self.words) and self.words[self.i] in _VIEW_PREPOSITIONS:
+            self.i += 1
+        mention = self._noun_phrase()
+        if mention is not None and mention.node.name in _PART_WORDS and self._at_word(self.i, "of"):
+            self.i += 1  # "in the middle of the room": the viewer is in the room
+            mention = self._noun_phrase()
+        if mention is None:
+            return None
+        self.mentions.append(mention.node)
+        if mention.count >= 2:
+            self.kinds.append(mention.node)
+        while self._at_word(self.i, "with") and self._noun_phrase_ahead(self.i + 1):  # "the couches with the pillows"
+            self.i += 1
+            self._noun_phrase()
+        return mention.node
 
     def _group(self) -> None:
         """ "Among the chairs, the one ...", "of all the pillows, the smallest one": the kind "one" stands for."""
@@ -413,10 +496,8 @@ class _Reader:
             self.i = end
             anchor = self._anchor(attach)
             if anchor is None:
-                raise ValueError(
-                    f"{word!r} in {self.text!r} compares distances, but nothing follows to measure from; "
-                    f"say e.g. 'the {attach.name} {word} {lx.ANCHORED_SUPERLATIVES[word]} the door'"
-                )
+                self.unread.append(f"'{word}' compares distances, but nothing follows to measure from")
+                return attach, None
             self._add(attach, f"{word} {lx.ANCHORED_SUPERLATIVES[word]}", anchor, "superlative")
             return self._next_attach(attach, anchor), None
         j = self.i + (self.words[self.i] == "the")
@@ -452,11 +533,10 @@ class _Reader:
             elif k in lx.BETWEEN_NEEDS_TWO:
                 self.i = save
                 return None
-            else:
-                raise ValueError(
-                    f"'between' in {self.text!r} needs two reference entities, e.g. 'between the lamp and the mug' "
-                    "or 'between two bottles'"
-                )
+            else:  # "between the sink cabinet before it and ...": one entity read, the relation is not
+                self.unread.append(f"'between {first.node.name}' needs two reference entities")
+                self._after_noun_phrase(first)
+                return attach, None
             self._after_noun_phrase(first)
             if anchors[1] is not first.node:
                 self._after_noun_phrase(second)
@@ -636,9 +716,17 @@ class _Reader:
                 if word in {"left", "right"} and self._at_word(i + 1, "most"):
                     superlative, i = word + "most", i + 2
                     continue
+                if word == "far" and self._at_word(i + 1, "left", "right"):  # "the far right table"
+                    i += 1
+                    continue
                 if word in lx.SUPERLATIVE_WORDS and self._noun_at(i + 1, allow_one=True):
                     superlative, i = lx.SUPERLATIVE_WORDS[word], i + 1
                     continue
+                if word in lx.SUPERLATIVE_WORDS and self._at_word(i + 1, "of") and self._noun_phrase_ahead(i + 2):
+                    self.i = i + 2  # "the larger of the two blackboards"
+                    group = self._noun_phrase()
+                    assert group is not None  # a noun phrase is ahead
+                    return _Mention(group.node, group.count, lx.SUPERLATIVE_WORDS[word])
                 if word in {"left", "right"} and self._noun_at(i + 1, allow_one=True):
                     superlative, i = word + "most", i + 1
                     continue
@@ -654,11 +742,14 @@ class _Reader:
                 break
             name.append(i)
             i += 1
-        if name and [self.words[k] for k in name] == ["one"]:
-            if self.kind is None:
+        if name and self.words[name[-1]] == "one":
+            kind = self.kind or (self.kinds[-1] if self.kinds else None)
+            if kind is None:
                 return None  # "the one on the left" says nothing of what it is
             self.i = name[-1] + 1
-            return _Mention(self.kind, superlative=superlative)
+            described = [self.words[k] for k in name[:-1] if self.words[k] not in _SELECTION_WORDS]
+            node = QueryNode(" ".join([*described, kind.name]), kind.type) if described else kind
+            return _Mention(node, superlative=superlative)
         adjective_noun = name and not any(self._noun_like(k) for k in name) and self._dictionary_noun(name[-1])
         while name and not adjective_noun and not self._noun_like(name[-1]):
             name.pop()  # "the striped" names nothing; "bottle of" is "bottle" (but "the remote" tagged JJ is kept)
@@ -678,8 +769,10 @@ class _Reader:
         )
 
     def _after_noun_phrase(self, mention: _Mention) -> None:
-        """Note the mention (for "it"); state its owner and superlative ("Zoro's", "the largest")."""
+        """Note the mention (for "it", and for "the one" when plural); state its owner and superlative."""
         self.mentions.append(mention.node)
+        if mention.count >= 2:
+            self.kinds.append(mention.node)
         owner = mention.owner
         if owner is not None and owner.type == "region":
             self._add(mention.node, "in", owner)
@@ -698,10 +791,7 @@ class _Reader:
             if anchor is not None:
                 self._add(mention.node, f"{word} {preposition}", anchor, "superlative")
                 return
-        raise ValueError(
-            f"{word!r} in {self.text!r} compares distances, but the query names nothing to measure from; "
-            f"say e.g. 'the {mention.node.name} {word} {preposition} the door'"
-        )
+        self.unread.append(f"'{word}' compares distances, but the query names nothing to measure from")
 
     def _name_word(self, i: int, name: list[int]) -> bool:
         """Whether token ``i`` continues the name being read."""
@@ -711,8 +801,8 @@ class _Reader:
         if word in lx.ABSTRACT_VERB_FORMS and name:  # "Luffy dislikes", whatever the tagger says
             return False
         previous = self.toks[name[-1]] if name else None
-        if word == "one":  # "the one", "the smallest one": a name of its own, resolved by the reader
-            return previous is None
+        if word == "one":  # "the one", "the correct one": a name of its own, resolved by the reader
+            return all(self.toks[k].tag == "JJ" for k in name)
         if word == "and":  # "white and blue vase"
             return previous is not None and previous.tag == "JJ" and self._tag_at(i + 1) == "JJ"
         if word == "of":  # "bottle of water"
@@ -727,7 +817,7 @@ class _Reader:
             return False
         # adjectives and participles only before a noun ("striped pillow", not "the pillow striped"),
         # unless the tagger took the noun for one ("where could the remote be")
-        if self._noun_at(i + 1, False):
+        if self._noun_at(i + 1, False) or (tok.tag == "JJ" and self._at_word(i + 1, "one")):
             return True
         return tok.tag == "JJ" and not any(self._noun_like(k) for k in name) and self._dictionary_noun(i)
 
@@ -871,10 +961,9 @@ class _Reader:
     ) -> None:
         try:
             edge = QueryEdge(subject, phrase, obj, type_name, obj2)
-        except ValueError as err:
-            raise ValueError(
-                f"could not read {self.text!r}: {err}; name the two entities differently (e.g. 'the other cup')"
-            ) from None
+        except ValueError as err:  # e.g. "the door between the other doors" links door to door
+            self.unread.append(f"relation '{phrase}': {err}")
+            return
         if edge not in self.edges:
             self.edges.append(edge)
 

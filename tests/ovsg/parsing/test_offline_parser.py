@@ -100,7 +100,7 @@ CASES = [
     ),
     (
         "looking at the front of the cabinet, select the box that is on the left of it",
-        "target @ box; box -- on the left of -- cabinet",
+        "target @ box; box -- on the left of -- cabinet; view @ -> cabinet",
     ),
     (
         "I left my phone next to the toaster, can you bring it?",
@@ -212,16 +212,31 @@ def test_create_parser_by_name() -> None:
         ("   ", "empty"),
         ("???", "has no words"),
         ("asdf qwer", "no word of it .* is English"),
-        ("on the table", "could not find what to look for"),
         ("the one on the left", "could not find what to look for"),
-        ("go to the nearest chair", "'nearest' .* compares distances"),
-        ("the chair that is closest", "'closest' .* nothing follows to measure from"),
-        ("the cup next to the cup", "to itself"),
     ],
 )
-def test_bad_queries_raise_a_clear_value_error(parser: OfflineParser, text: str, problem: str) -> None:
+def test_text_that_names_nothing_is_a_clear_value_error(parser: OfflineParser, text: str, problem: str) -> None:
     with pytest.raises(ValueError, match=problem):
         parser.parse(text)
+
+
+@pytest.mark.parametrize(
+    "text, graph, unread",
+    [
+        ("on the table", "target @ table", "the sentence shape (the target 'table'"),
+        ("go to the nearest chair", "target @ chair", "'nearest' compares distances"),
+        ("the chair that is closest", "target @ chair", "'closest' compares distances, but nothing follows"),
+        ("the cup next to the cup", "target @ cup", "relation 'next to'"),
+        ("the lamp between the bed and", "target @ lamp", "'between bed' needs two"),
+    ],
+)
+def test_a_partial_read_keeps_what_it_could_and_reports_the_rest(
+    parser: OfflineParser, text: str, graph: str, unread: str
+) -> None:
+    """The parser does not give up on a sentence that names a thing: it says what it left out."""
+    report = parser.parse_with_report(text)
+    assert report.graph == parse_dsl(graph)
+    assert any(line.startswith(unread) for line in report.unread), report.unread
 
 
 def test_word_salad_gives_a_graph_or_a_value_error() -> None:
@@ -241,7 +256,7 @@ def test_ignored_content_words_are_logged(parser: OfflineParser, caplog: pytest.
     with caplog.at_level(logging.WARNING, logger="ovsg.parsing.offline"):
         got = parse_uncached("the chair facing the window")
     assert got == parse_dsl("target @ chair")
-    assert "ignored the word(s) 'facing', 'window'" in caplog.text
+    assert "could not read word 'facing'; word 'window'" in caplog.text
 
 
 # --------------------------------------------------------------------------- what it emits
