@@ -30,6 +30,7 @@ from ovsg.grounding.config import GroundingConfig
 from ovsg.query.dsl import format_edge, parse_dsl
 from ovsg.query.graph import Neighbour, QueryGraph, QueryNode
 from ovsg.scorers import SCORERS, EdgePairs, MatchTable, ScoredCandidates
+from ovsg.scorers.match_table import negated_pairs
 from ovsg.spatial.frames import WORLD_LOOK, look_for_anchor, to_frame
 from ovsg.spatial.keywords import UnknownPhraseError
 from ovsg.spatial.rules import between_fraction
@@ -102,7 +103,10 @@ class Grounder:
         edges, ignored = [], []
         for neighbour in query.neighbours():
             try:
-                edges.append(self._edge_pairs(neighbour, candidates))
+                pairs = self._edge_pairs(neighbour, candidates)
+                if neighbour.edge.negated:
+                    pairs = negated_pairs(pairs, len(candidates), self.config.scoring.sigma_v)
+                edges.append(pairs)
             except UnknownPhraseError as err:  # one unreadable relation should not sink the whole query
                 log.warning("ignoring the relation %r: %s", format_edge(neighbour.edge), err)
                 ignored.append(f"{format_edge(neighbour.edge)}: {err}")
@@ -300,7 +304,10 @@ class Grounder:
         for edge, best in zip(table.edges, scored.best_pair):
             entry: dict[str, Any] = {"query": format_edge(edge.neighbour.edge)}
             p = int(best[i])
-            if p < 0:
+            if edge.neighbour.edge.negated and p >= 0:
+                # the likelihood that it holds; "matched" names the entity closest to breaking it, if any
+                entry["negated_likelihood"] = round(float(np.exp(-edge.edge_dist[p] / cfg.scoring.sigma_e)), 4)
+            if p < 0 or edge.scene_node[p] < 0:
                 entry["matched"] = None
             else:
                 nd, ed = float(edge.node_dist[p]), float(edge.edge_dist[p])

@@ -14,6 +14,8 @@ import numpy as np
 
 from ovsg.query.graph import Neighbour
 
+#: The least likelihood a negated relation gets (when it plainly holds): like the SRP's log floor.
+NEGATION_FLOOR = 1e-3
 #: How an edge's pairs were found and scored.
 PairKind = Literal["pose", "between", "stated", "rank"]
 
@@ -80,3 +82,36 @@ def segment_argmax(owner: np.ndarray, values: np.ndarray, n: int) -> tuple[np.nd
         best[owner[winners]] = values[winners]
         position[owner[winners]] = winners
     return best, position
+
+
+def negated_pairs(pairs: EdgePairs, n_candidates: int, sigma_v: float) -> EdgePairs:
+    """ "No X <relation> the candidate": one pseudo-pair per candidate, from the same pair probabilities.
+
+    A pair's probability of being an X that satisfies the relation is ``exp(-node_dist / sigma_v)
+    * exp(-edge_dist)``; the negation holds with ``1 - max`` of it over the candidate's pairs (1
+    when it has none: nothing named X is near). Every scorer then reads a negated relation like
+    any other, with node distance 0 (nothing has to match) and edge distance ``-log(1 - max p)``;
+    the pair kept for the explanation is the one that comes closest to breaking the negation.
+
+    Shapes: returns owner (C,) = arange(C), the other arrays (C,).
+    """
+    p = np.exp(-pairs.node_dist / sigma_v - pairs.edge_dist)
+    best, position = segment_argmax(pairs.owner, p, n_candidates)
+    has = position >= 0
+    pick = np.where(has, position, 0)
+
+    def take(values: np.ndarray | None, missing: int) -> np.ndarray | None:
+        if values is None:
+            return None
+        return np.where(has, values[pick], missing) if len(values) else np.full(n_candidates, missing)
+
+    return EdgePairs(
+        neighbour=pairs.neighbour,
+        kind=pairs.kind,
+        owner=np.arange(n_candidates),
+        scene_node=take(pairs.scene_node, -1),
+        node_dist=np.zeros(n_candidates),
+        edge_dist=-np.log(np.maximum(1.0 - best, NEGATION_FLOOR)),
+        relation=take(pairs.relation, -1),
+        scene_node2=take(pairs.scene_node2, -1),
+    )
