@@ -27,7 +27,7 @@ from ovsg.graph.predicates import canonical_predicate
 from ovsg.graph.scene_graph import Node, SceneGraph
 from ovsg.graph.types import relation_type
 from ovsg.grounding.config import GroundingConfig
-from ovsg.query.dsl import format_edge, parse_dsl
+from ovsg.query.dsl import format_edge, format_viewpoint, parse_dsl
 from ovsg.query.graph import Neighbour, QueryGraph, QueryNode
 from ovsg.scorers import SCORERS, EdgePairs, MatchTable, ScoredCandidates
 from ovsg.scorers.match_table import negated_pairs
@@ -90,6 +90,7 @@ class Grounder:
     def ground(self, query: QueryGraph | str, top_k: int | None = None) -> list[GroundingResult]:
         """Ranked scene nodes for a query (a ``QueryGraph`` or DSL text), best first."""
         graph = parse_dsl(query) if isinstance(query, str) else query
+        _warn_unscored(graph)
         star = graph.star()
         table = self.match_table(star)
         scored = self.scorer(table, self.config.scoring)
@@ -122,7 +123,7 @@ class Grounder:
         return nodes, 1.0 - self.graph.features(type_name) @ q
 
     def _candidates(self, query: QueryGraph) -> tuple[np.ndarray, np.ndarray]:
-        nodes, dist = self._name_distances(query.target.name, query.target.type)
+        nodes, dist = self._name_distances(query.target.described, query.target.type)
         if len(nodes) == 0:
             raise GroundingError(
                 f"scene {self.graph.name!r} has no {query.target.type} nodes, so the target "
@@ -155,7 +156,7 @@ class Grounder:
 
     def _anchor_pool(self, node: QueryNode) -> tuple[np.ndarray, np.ndarray]:
         """Scene nodes that may play a query node: those within ``anchor_margin`` of its best name match."""
-        pool, dist = self._name_distances(node.name, node.type)
+        pool, dist = self._name_distances(node.described, node.type)
         if len(pool):
             close = dist <= dist.min() + self.config.anchor_margin
             pool, dist = pool[close], dist[close]
@@ -276,7 +277,7 @@ class Grounder:
         else:
             own_end, other_end = table.object, table.subject
         rows = np.flatnonzero(position[own_end] >= 0)
-        pool, pool_dist = self._name_distances(neighbour.node.name, neighbour.node.type)
+        pool, pool_dist = self._name_distances(neighbour.node.described, neighbour.node.type)
         node_dist_of = np.full(len(self.graph), np.inf)
         node_dist_of[pool] = pool_dist
         rows = rows[np.isfinite(node_dist_of[other_end[rows]])]  # the other end must be of the query node's type
@@ -329,6 +330,19 @@ class Grounder:
         if edge.kind == "stated":
             return self.graph.relations[edge.neighbour.edge.type].texts[int(edge.relation[p])]
         return {"pose": "pose pair", "between": "position between the two", "rank": "rank among candidates"}[edge.kind]
+
+
+def _warn_unscored(graph: QueryGraph) -> None:
+    """Say which parts of a query graph the engine does not score yet, rather than drop them silently."""
+    if graph.viewpoint is not None:
+        log.warning(
+            "the viewpoint %s is not used yet: left/right/front/behind are read in the %s",
+            format_viewpoint(graph.viewpoint),
+            "configured frame (GroundingConfig.frame)",
+        )
+    for edge in graph.edges:
+        if edge.rank != 1:
+            log.warning("the rank of %r is not used yet: it is grounded as the best (rank 1)", format_edge(edge))
 
 
 def _rounded(x: float) -> float:

@@ -113,14 +113,17 @@ def format_edge(edge: QueryEdge) -> str:
     return text
 
 
+def format_viewpoint(viewpoint: Viewpoint) -> str:
+    """The viewpoint line: ``view @ POSITION -> FACING`` (either side may be absent)."""
+    position, facing = viewpoint.position, viewpoint.facing
+    return "view @" + (f" {_fmt_node(position)}" if position else "") + (f" -> {_fmt_node(facing)}" if facing else "")
+
+
 def format_dsl(graph: QueryGraph) -> str:
     """The DSL text of a graph, one line per element."""
     lines = [f"target @ {_fmt_node(graph.target)}", *(format_edge(e) for e in graph.edges)]
     if graph.viewpoint is not None:
-        position, facing = graph.viewpoint.position, graph.viewpoint.facing
-        lines.append(
-            "view @" + (f" {_fmt_node(position)}" if position else "") + (f" -> {_fmt_node(facing)}" if facing else "")
-        )
+        lines.append(format_viewpoint(graph.viewpoint))
     return "\n".join(lines)
 
 

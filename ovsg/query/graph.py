@@ -60,6 +60,11 @@ class QueryNode:
     def key(self) -> tuple[str, str, tuple[str, ...]]:
         return (self.name.lower(), self.type, self.attributes)
 
+    @property
+    def described(self) -> str:
+        """Attributes and name as one phrase ("brown large box"): what a name encoder reads of the node."""
+        return " ".join((*self.attributes, self.name))
+
 
 @dataclass(frozen=True)
 class QueryEdge:
