@@ -122,7 +122,9 @@ def export(model: nn.Module, path: str | Path, card: dict[str, Any] | None = Non
     weights.parent.mkdir(parents=True, exist_ok=True)
     doc = {"format_version": FORMAT_VERSION, "arch": arch, "model": asdict(model.config), **(card or {})}
     text = json.dumps(doc, indent=2, sort_keys=False) + "\n"  # fails early on a non-JSON value
-    save_model(model, str(weights), metadata={"format": "pt", "arch": arch})
+    # one metadata key: safetensors writes the metadata map in a random order each save, so two keys made
+    # the same weights two different files (sha256); the arch is the card's
+    save_model(model, str(weights), metadata={"format": "pt"})
     card_file.write_text(text, encoding="utf-8")
     log.info("exported %s to %s", arch, weights)
     return weights
