@@ -16,7 +16,7 @@ from typing import Any
 
 from ovsg import __version__
 from ovsg.grounding.config import GroundingConfig, add_method_argument, add_spatial_scorer_argument
-from ovsg.parsing import PARSERS, SceneVocabulary, parse_query
+from ovsg.parsing import PARSERS, SceneVocabulary, parse_query, parse_query_with_report
 
 log = logging.getLogger("ovsg")
 #: ``ovsg eval NAME``: each module has ``add_arguments(parser)`` and ``run(args) -> int`` and imports lazily.
@@ -127,13 +127,15 @@ def _ground(args: argparse.Namespace) -> int:
     config = GroundingConfig(method=args.method, spatial_scorer=args.spatial_scorer, frame=args.frame, top_k=args.top_k)
     spec = ovsg.load_scene_spec(args.scene, data_root=args.data_root)
     vocabulary = SceneVocabulary.from_spec(spec)
-    query = parse_query(args.query, args.parser, vocabulary, dsl=True if args.dsl else None).star()
+    parsed = parse_query_with_report(args.query, args.parser, vocabulary, dsl=True if args.dsl else None)
+    query = parsed.graph.star()
     spatial = ovsg.SPATIAL_SCORERS.get(config.spatial_scorer)()
     results = ovsg.Grounder(spec.build(ovsg.EncoderSet.from_config()), config, spatial).ground(query)
     if args.json:
         doc = {
             "query": args.query,
             "graph": ovsg.format_dsl(query),
+            "unread": list(parsed.unread),
             "method": args.method,
             "results": [r.to_dict() for r in results],
         }
@@ -195,11 +197,12 @@ def _parse(args: argparse.Namespace) -> int:
     vocabulary = None
     if args.scene is not None:
         vocabulary = SceneVocabulary.from_spec(ovsg.load_scene_spec(args.scene, data_root=args.data_root))
-    graph = parse_query(args.query, args.parser, vocabulary, dsl=False)
+    parsed = parse_query_with_report(args.query, args.parser, vocabulary, dsl=False)
     if args.json:
-        print(json.dumps({"query": args.query, "parser": args.parser, "graph": ovsg.format_dsl(graph)}, indent=2))
+        doc = {"query": args.query, "parser": args.parser, "graph": ovsg.format_dsl(parsed.graph)}
+        print(json.dumps({**doc, "unread": list(parsed.unread)}, indent=2))
     else:
-        print(ovsg.format_dsl(graph))
+        print(ovsg.format_dsl(parsed.graph))
     return 0
 
 

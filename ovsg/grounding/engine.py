@@ -27,8 +27,8 @@ from ovsg.graph.predicates import canonical_predicate
 from ovsg.graph.scene_graph import Node, SceneGraph
 from ovsg.graph.types import relation_type
 from ovsg.grounding.config import GroundingConfig
-from ovsg.query.dsl import format_edge, format_viewpoint, parse_dsl
-from ovsg.query.graph import Neighbour, QueryGraph, QueryNode
+from ovsg.query.dsl import format_edge, parse_dsl
+from ovsg.query.graph import Neighbour, QueryGraph, QueryNode, Viewpoint
 from ovsg.scorers import SCORERS, EdgePairs, MatchTable, ScoredCandidates
 from ovsg.scorers.match_table import negated_pairs
 from ovsg.spatial.frames import WORLD_LOOK, look_for_anchor, to_frame
@@ -47,6 +47,10 @@ BETWEEN_K = 8
 BETWEEN_MIN_SHARE = 0.5
 #: ... judged this softly.
 BETWEEN_TEMPERATURE = 0.1
+#: A viewer's position and what they face closer than this (metres) give no direction.
+VIEWER_MIN_DISTANCE = 0.05
+#: Scene nodes within this name distance of the best match are the kind a query node names ("the sinks").
+SAME_KIND_DISTANCE = 0.05
 #: Superlatives compare every candidate with each anchor; anchors beyond this many best name matches are ignored.
 MAX_SUPERLATIVE_ANCHORS = 64
 
@@ -101,10 +105,13 @@ class Grounder:
     def match_table(self, query: QueryGraph) -> MatchTable:
         """Candidates of the query's target and the pairs of every query neighbour (see ``MatchTable``)."""
         candidates, target_dist = self._candidates(query)
+        look = self._viewer_look(query.viewpoint)
         edges, ignored = [], []
         for neighbour in query.neighbours():
+            view = query.viewpoint
+            faced = view is not None and view.position is None and view.facing in neighbour.nodes
             try:
-                pairs = self._edge_pairs(neighbour, candidates)
+                pairs = self._edge_pairs(neighbour, candidates, look, faced)
                 if neighbour.edge.negated:
                     pairs = negated_pairs(pairs, len(candidates), self.config.scoring.sigma_v)
                 edges.append(pairs)
@@ -144,15 +151,63 @@ class Grounder:
         return nodes[keep], dist[keep]
 
     # ----------------------------------------------------------------- stage 2
-    def _edge_pairs(self, neighbour: Neighbour, candidates: np.ndarray) -> EdgePairs:
+    def _edge_pairs(
+        self, neighbour: Neighbour, candidates: np.ndarray, look: np.ndarray | None, faced: bool = False
+    ) -> EdgePairs:
+        """``look``: the viewer's look direction (2,) when the query names a viewpoint, else None;
+        ``faced``: the viewpoint faces this relation's anchor ("facing the sofa, the lamp left of it")."""
         role = relation_type(neighbour.edge.type).encoder
         if role == "words":
             return self._stated_pairs(neighbour, candidates)
         if role == "rank":
-            return self._superlative_pairs(neighbour, candidates)
+            return self._superlative_pairs(neighbour, candidates, look)
         if len(neighbour.nodes) == 2:
             return self._between_pairs(neighbour, candidates)
-        return self._pose_pairs(neighbour, candidates)
+        return self._pose_pairs(neighbour, candidates, look, faced)
+
+    # ----------------------------------------------------------------- viewpoint
+    def _viewer_look(self, viewpoint: Viewpoint | None) -> np.ndarray | None:
+        """The look direction (2,) of the query's viewer, from the entities the viewpoint names.
+
+        "Facing the bed" (one entity with a known front): the viewer stands before its front.
+        Otherwise the viewer looks from where they stand (the named position, else the middle of
+        the scene) to what they face (the named entity, else the middle of the scene). A named
+        kind with several members ("facing the sinks") is placed at their mean. None when the
+        two places coincide or a named entity is not in the scene (the configured frame applies).
+        """
+        if viewpoint is None:
+            return None
+        middle = self.graph.centers[:, :2].mean(axis=0)
+        facing = self._place(viewpoint.facing) if viewpoint.facing is not None else middle
+        position = self._place(viewpoint.position) if viewpoint.position is not None else middle
+        if facing is None or position is None:
+            return None
+        if viewpoint.position is None:
+            front = self._front(viewpoint.facing)
+            if front is not None:
+                return -front
+        d = facing - position
+        norm = float(np.linalg.norm(d))
+        return d / norm if norm > VIEWER_MIN_DISTANCE else None
+
+    def _members(self, node: QueryNode) -> np.ndarray:
+        """Scene nodes that match a query node's name as well as the best one does (its kind)."""
+        nodes, dist = self._name_distances(node.described, node.type)
+        if len(nodes) == 0 or dist.min() > WEAK_MATCH_DISTANCE:
+            return nodes[:0]
+        return nodes[dist <= dist.min() + SAME_KIND_DISTANCE]
+
+    def _place(self, node: QueryNode) -> np.ndarray | None:
+        """Where a named entity (or the mean of a named kind) stands. Shapes: returns (2,)."""
+        members = self._members(node)
+        return self.graph.centers[members, :2].mean(axis=0) if len(members) else None
+
+    def _front(self, node: QueryNode) -> np.ndarray | None:
+        """The facing direction (2,) of the one scene entity a node names, when it is known."""
+        members = self._members(node)
+        if len(members) != 1 or not np.all(np.isfinite(self.graph.facing[members[0]])):
+            return None
+        return self.graph.facing[members[0]]
 
     def _anchor_pool(self, node: QueryNode) -> tuple[np.ndarray, np.ndarray]:
         """Scene nodes that may play a query node: those within ``anchor_margin`` of its best name match."""
@@ -162,7 +217,9 @@ class Grounder:
             pool, dist = pool[close], dist[close]
         return pool, dist
 
-    def _pose_pairs(self, neighbour: Neighbour, candidates: np.ndarray) -> EdgePairs:
+    def _pose_pairs(
+        self, neighbour: Neighbour, candidates: np.ndarray, look: np.ndarray | None, faced: bool
+    ) -> EdgePairs:
         """Binary spatial relation: each candidate with its nearest anchors, scored by the spatial scorer."""
         self.spatial.check_phrase(neighbour.edge.phrase)
         pool, pool_dist = self._anchor_pool(neighbour.node)
@@ -170,7 +227,7 @@ class Grounder:
         other = pool[pos]
         cand = candidates[owner]
         subject, anchor = (cand, other) if neighbour.target_is_subject else (other, cand)
-        edge_dist = -self._spatial_log_likelihood(neighbour.edge.phrase, subject, anchor)
+        edge_dist = -self._spatial_log_likelihood(neighbour.edge.phrase, subject, anchor, look, faced)
         # "the curtain" presupposes one curtain: compare candidates only against a uniquely named anchor
         unique_anchor = len(pool) > 0 and int(np.sum(pool_dist <= pool_dist.min() + 1e-6)) == 1
         if self.config.relative_relations and unique_anchor and is_comparative(neighbour.edge.phrase):
@@ -199,7 +256,7 @@ class Grounder:
         edge_dist = -log_expit((inside - BETWEEN_MIN_SHARE) / BETWEEN_TEMPERATURE)
         return EdgePairs(neighbour, "between", owner, a1, node_dist, edge_dist, np.full(len(owner), -1), a2)
 
-    def _superlative_pairs(self, neighbour: Neighbour, candidates: np.ndarray) -> EdgePairs:
+    def _superlative_pairs(self, neighbour: Neighbour, candidates: np.ndarray, look: np.ndarray | None) -> EdgePairs:
         """Superlatives rank the candidates against each other (per anchor when there is one)."""
         sup = read_superlative(neighbour.edge.phrase)
         boxes = self.graph.boxes
@@ -207,7 +264,7 @@ class Grounder:
         if not sup.anchored:
             if neighbour.nodes:
                 raise GroundingError(f"the superlative {neighbour.edge.phrase!r} takes no reference entity")
-            good = goodness(sup, boxes[candidates])
+            good = goodness(sup, boxes[candidates], look=look)
             edge_dist = (good.max() - good) / sup.scale
             return EdgePairs(neighbour, "rank", np.arange(c), candidates, np.zeros(c), edge_dist, np.full(c, -1))
         if not neighbour.nodes:
@@ -247,11 +304,23 @@ class Grounder:
         keep = pool[pos] != candidates[owner]
         return owner[keep], pos[keep]
 
-    def _spatial_log_likelihood(self, phrase: str, subject: np.ndarray, anchor: np.ndarray) -> np.ndarray:
-        """Log-likelihood that ``phrase`` describes each (subject, anchor) pose pair, in the configured frame."""
+    def _spatial_log_likelihood(
+        self, phrase: str, subject: np.ndarray, anchor: np.ndarray, look: np.ndarray | None = None, faced: bool = False
+    ) -> np.ndarray:
+        """Log-likelihood that ``phrase`` describes each (subject, anchor) pose pair.
+
+        In the viewer's frame when ``look`` is given (the query names a viewpoint), else in the
+        configured frame. A viewer facing the anchor itself stands before each anchor's own
+        front where it is known (so "facing the sofa" means the sofa that is the anchor).
+        """
         if len(subject) == 0:
             return np.zeros(0)
-        if self.config.frame == "anchor":
+        if look is not None:
+            look = np.broadcast_to(look, (len(anchor), 2))
+            if faced:
+                own = look_for_anchor(self.graph.facing[anchor])
+                look = np.where(np.all(np.isfinite(self.graph.facing[anchor]), axis=1)[:, None], own, look)
+        elif self.config.frame == "anchor":
             look = look_for_anchor(self.graph.facing[anchor])
         else:
             look = np.broadcast_to(WORLD_LOOK, (len(anchor), 2))
@@ -334,12 +403,6 @@ class Grounder:
 
 def _warn_unscored(graph: QueryGraph) -> None:
     """Say which parts of a query graph the engine does not score yet, rather than drop them silently."""
-    if graph.viewpoint is not None:
-        log.warning(
-            "the viewpoint %s is not used yet: left/right/front/behind are read in the %s",
-            format_viewpoint(graph.viewpoint),
-            "configured frame (GroundingConfig.frame)",
-        )
     for edge in graph.edges:
         if edge.rank != 1:
             log.warning("the rank of %r is not used yet: it is grounded as the best (rank 1)", format_edge(edge))

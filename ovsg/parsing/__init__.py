@@ -9,7 +9,7 @@ from __future__ import annotations
 import functools
 import re
 
-from ovsg.parsing.base import PARSERS, QueryParser, create_parser
+from ovsg.parsing.base import PARSERS, ParsedQuery, QueryParser, create_parser
 from ovsg.parsing.llm import LLMConfig, LLMParser, LLMParserError
 from ovsg.parsing.offline import OfflineParser, time_offline_parse
 from ovsg.parsing.vocabulary import SceneVocabulary
@@ -19,6 +19,7 @@ from ovsg.query.graph import QueryGraph
 __all__ = [
     "PARSERS",
     "LLMConfig",
+    "ParsedQuery",
     "LLMParser",
     "LLMParserError",
     "OfflineParser",
@@ -27,6 +28,7 @@ __all__ = [
     "create_parser",
     "looks_like_dsl",
     "parse_query",
+    "parse_query_with_report",
     "time_offline_parse",
 ]
 
@@ -55,8 +57,15 @@ def parse_query(
         dsl: True to read ``text`` as DSL, False as natural language, None to decide by whether it
             has a ``target @`` line.
     """
+    return parse_query_with_report(text, parser, vocabulary, dsl).graph
+
+
+def parse_query_with_report(
+    text: str, parser: str = "offline", vocabulary: SceneVocabulary | None = None, dsl: bool | None = None
+) -> ParsedQuery:
+    """``parse_query``, plus what of an English query the parser could not read (DSL is read whole or refused)."""
     if dsl is None:
         dsl = looks_like_dsl(text)
     if dsl:
-        return parse_dsl(text)
-    return _parser(parser).parse(text, vocabulary)
+        return ParsedQuery(parse_dsl(text))
+    return _parser(parser).parse_with_report(text, vocabulary)

@@ -183,6 +183,24 @@ GLUE = _word_set("glue")
 PRONOUNS = _word_set("pronouns")
 #: Words that start a "with" construction: "the table with a lamp on it", "that has a lamp on it".
 WITH_WORDS = _patterns(_TABLES.take("with_words", list[str]))
-#: Viewpoint clauses of Sr3D-style expressions, dropped ("looking at the front of the sofa, ...").
-VIEWPOINT = _patterns(_TABLES.take("viewpoint", list[str]))
+
+# ----------------------------------------------------------------------------- viewpoints and "the one"
+#: A viewer clause: "when|if ... you are standing at X facing|looking at Y".
+VIEW_OPENERS = _word_set("view_openers")  # "of" is a common typo of "if"
+VIEWER_WORDS = _word_set("viewer_words")
+STAND_VERBS = _word_set("stand_verbs")
+FACE_VERBS = _word_set("face_verbs")
+#: Words between a viewer verb and its entity ("looking directly at", "towards").
+VIEW_PREPOSITIONS = _word_set("view_prepositions")
+#: Parts of an entity a viewer stands at or faces ("the middle of the room", "the front of the bed").
+PART_WORDS = _word_set("part_words")
+#: Words before "one" that pick the referent rather than describe it ("the correct one").
+SELECTION_WORDS = _word_set("selection_words")
+
+# ----------------------------------------------------------------------------- attributes
+#: Words about an entity that are not its kind: a query node keeps them as attributes ("box (brown)").
+COLOUR_WORDS = _word_set("colour_words")
+#: Shades that join the colour after them into one attribute ("light brown").
+COLOUR_SHADES = _word_set("colour_shades")
+ATTRIBUTE_WORDS = COLOUR_WORDS | _word_set("size_shape_words") | _word_set("material_words")
 _TABLES.close()

@@ -195,20 +195,11 @@ def _check_known_words(text: str, tokens: list[_Tok], vocabulary: SceneVocabular
         )
 
 
+#: Words a viewer clause may run on after its entities before the comma that ends it.
+VIEWPOINT_TAIL = 10
+
 #: How an "and NP" repeats the last spatial relation: (the entity described, phrase, anchor is the subject).
 _Repeat = tuple[QueryNode, str, bool]
-
-
-#: A viewer clause: opening words, the viewer, verbs of standing and of facing, words before the entity.
-_VIEW_OPENERS = frozenset({"when", "if", "while", "as", "once", "whenever", "of"})  # "of" is a common "if" typo
-_VIEWER_WORDS = frozenset({"you", "one", "i", "we", "are", "am", "were", "is", "was", "be", "'re", "re", "currently"})
-_STAND_VERBS = frozenset({"standing", "stand", "stands", "sitting", "sit", "positioned", "entering", "enter"})
-_FACE_VERBS = frozenset({"facing", "face", "faces", "faced", "looking", "look", "looks", "viewing", "view", "turned"})
-#: Parts of an entity a viewer stands at ("the middle of the room", "the foot of the bed").
-_PART_WORDS = frozenset({"middle", "center", "centre", "side", "end", "corner", "front", "back", "foot", "head"})
-#: Words before "one" that pick the referent rather than describe it ("the correct one", "the same one").
-_SELECTION_WORDS = frozenset({"correct", "right", "target", "desired", "chosen", "proper", "same", "only", "one"})
-_VIEW_PREPOSITIONS = frozenset({"at", "toward", "towards", "to", "into", "directly", "straight", "over", "on"})
 
 
 class _Reader:
@@ -337,19 +328,19 @@ class _Reader:
         one is"); its entities stay available as "it" and as the kind of "the one".
         """
         save = self.i
-        i = self.i + (self.words[self.i] in _VIEW_OPENERS) if self.i < len(self.words) else self.i
-        while i < len(self.words) and self.words[i] in _VIEWER_WORDS:
+        i = self.i + (self.words[self.i] in lx.VIEW_OPENERS) if self.i < len(self.words) else self.i
+        while i < len(self.words) and self.words[i] in lx.VIEWER_WORDS:
             i += 1
         position, facing, self.i = None, None, i
         while self.i < len(self.words):
             word = self.words[self.i]
-            if word in _FACE_VERBS:
+            if word in lx.FACE_VERBS:
                 self.i += 1
                 facing = self._viewed_entity() or facing
-            elif word in _STAND_VERBS or (word == "from" and position is None):
-                self.i += 1 + (word in _STAND_VERBS and self._at_word(self.i + 1, "from"))
+            elif word in lx.STAND_VERBS or (word == "from" and position is None):
+                self.i += 1 + (word in lx.STAND_VERBS and self._at_word(self.i + 1, "from"))
                 position = self._viewed_entity(spatial=True) or position
-            elif word in {"and", ","} and self.i + 1 < len(self.words) and self.words[self.i + 1] in _FACE_VERBS:
+            elif word in {"and", ","} and self.i + 1 < len(self.words) and self.words[self.i + 1] in lx.FACE_VERBS:
                 self.i += 1
             else:
                 break
@@ -359,20 +350,37 @@ class _Reader:
         if position is not None and facing is not None and position.key == facing.key:
             position = None  # "standing in front of the desk facing the desk": one entity, faced
         self.viewpoint = Viewpoint(position, facing)
-        if self._at_word(self.i, ","):
-            self.i += 1
+        self._viewpoint_tail()
         self._skip_fillers()
         return True
+
+    def _viewpoint_tail(self) -> None:
+        """Run a viewer clause on to its comma when what is left before it names nothing new.
+
+        "facing the couch from the side you sit on it, choose ..." ends at the comma; "when facing
+        the bed choose the lamp on the left, ..." does not (the lamp starts the description).
+        """
+        end = min(self.i + VIEWPOINT_TAIL + 1, len(self.words))
+        comma = next((k for k in range(self.i, end) if self.words[k] == ","), None)
+        if comma is None:
+            return
+        tail = range(self.i, comma)
+        if any(self._is_noun(k) and self.words[k] not in lx.PART_WORDS | lx.PRONOUNS for k in tail):
+            return
+        self.ignored.extend(self.toks[k] for k in tail)
+        self.i = comma + 1
 
     def _viewed_entity(self, spatial: bool = False) -> QueryNode | None:
         """The entity after a viewer verb: "at the white table", "towards the front of the bed", "the cups"."""
         found = self._spatial_at(self.i) if spatial else None
         if found is not None:
             self.i = found[1]
-        while self.i < len(self.words) and self.words[self.i] in _VIEW_PREPOSITIONS:
+        while self.i < len(self.words) and self.words[self.i] in lx.VIEW_PREPOSITIONS:
             self.i += 1
         mention = self._noun_phrase()
-        if mention is not None and mention.node.name in _PART_WORDS and self._at_word(self.i, "of"):
+        if mention is not None and mention.node.name in lx.PART_WORDS:
+            if not self._at_word(self.i, "of"):
+                return None  # "from the side you sit on it": a side of what is faced, no entity
             self.i += 1  # "in the middle of the room": the viewer is in the room
             mention = self._noun_phrase()
         if mention is None:
@@ -747,8 +755,11 @@ class _Reader:
             if kind is None:
                 return None  # "the one on the left" says nothing of what it is
             self.i = name[-1] + 1
-            described = [self.words[k] for k in name[:-1] if self.words[k] not in _SELECTION_WORDS]
-            node = QueryNode(" ".join([*described, kind.name]), kind.type) if described else kind
+            described = [self.words[k] for k in name[:-1] if self.words[k] not in lx.SELECTION_WORDS]
+            node = kind
+            if described:  # "the brown one" among the chairs: a chair (brown)
+                attributes, name = self._split_attributes(" ".join([*described, kind.name]))
+                node = QueryNode(name, kind.type, (*attributes, *kind.attributes))
             return _Mention(node, superlative=superlative)
         adjective_noun = name and not any(self._noun_like(k) for k in name) and self._dictionary_noun(name[-1])
         while name and not adjective_noun and not self._noun_like(name[-1]):
@@ -852,7 +863,28 @@ class _Reader:
         as_written = self._name_text(name, singular=False)
         if as_written != text and as_written in self.vocab.objects:
             text = as_written  # the scene's own label is plural ("kitchen cabinets", "books")
-        return QueryNode(text, self._type_of(text, [self.toks[k] for k in name], role))
+        attributes, text = self._split_attributes(text)
+        return QueryNode(text, self._type_of(text, [self.toks[k] for k in name], role), attributes)
+
+    def _split_attributes(self, text: str) -> tuple[tuple[str, ...], str]:
+        """Colour, size, shape and material words before a name are attributes: "light brown box" is
+        ``box (light brown)``, "white and blue vase" ``vase (blue, white)``; a name the scene or the
+        compound table holds whole ("white board" where the scene has one) keeps its words."""
+        if text in self.vocab.objects or text in lx.COMPOUND_NOUNS:
+            return (), text
+        words, attributes, k = text.split(), [], 0
+        while k < len(words) - 1:
+            if words[k] in lx.COLOUR_SHADES and words[k + 1] in lx.COLOUR_WORDS and k + 2 < len(words):
+                attributes.append(f"{words[k]} {words[k + 1]}")
+                k += 2
+            elif words[k] in lx.ATTRIBUTE_WORDS:
+                attributes.append(words[k])
+                k += 1
+            elif words[k] in {"and", "or"} and attributes and words[k + 1] in lx.ATTRIBUTE_WORDS:
+                k += 1
+            else:
+                break
+        return tuple(attributes), " ".join(words[k:])
 
     def _name_text(self, name: list[int], singular: bool) -> str:
         words: list[str] = []

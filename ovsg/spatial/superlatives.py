@@ -62,11 +62,16 @@ def read_superlative(phrase: str) -> Superlative:
     return found.pop()
 
 
-def goodness(sup: Superlative, subject: np.ndarray, anchor: np.ndarray | None = None) -> np.ndarray:
+def goodness(
+    sup: Superlative, subject: np.ndarray, anchor: np.ndarray | None = None, look: np.ndarray | None = None
+) -> np.ndarray:
     """How well each subject satisfies the superlative (larger is better).
 
+    ``look`` (a viewer's look direction) puts leftmost/rightmost/frontmost/backmost in the
+    viewer's frame: x to their right, y away from them; without it they are world x and y.
+
     Shapes:
-        subject: (M, 6), anchor: (M, 6) for anchored superlatives -> (M,)
+        subject: (M, 6), anchor: (M, 6) for anchored superlatives, look: (2,) unit -> (M,)
     """
     if sup.anchored:
         if anchor is None:
@@ -76,6 +81,9 @@ def goodness(sup: Superlative, subject: np.ndarray, anchor: np.ndarray | None = 
         value = np.log(np.prod(np.maximum(sizes(subject), 1e-3), axis=1)) / 3.0
     elif sup.measure == "height":
         value = sizes(subject)[:, 2]
+    elif look is not None and sup.measure in ("x", "y"):
+        right = np.array([look[1], -look[0]])
+        value = centers(subject)[:, :2] @ (right if sup.measure == "x" else np.asarray(look))
     else:
         value = centers(subject)[:, "xyz".index(sup.measure)]
     return value if sup.maximise else -value

@@ -99,3 +99,15 @@ def test_show_needs_no_encoders():
 def test_trailing_separator_in_a_relation_is_an_error():
     proc = _run("ground", "demo", "target @ cup; cup -- right of -- espresso machine --")
     assert proc.returncode == 2 and "line 2: expected" in proc.stderr
+
+
+def test_parse_json_reports_what_was_not_read(capsys):
+    assert main(["parse", "the lamp by the bed that glimmers", "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert doc["graph"].splitlines()[0] == "target @ lamp {object}"
+    assert doc["unread"] == ["word 'glimmers'"]
+
+
+def test_ground_json_has_an_empty_unread_list_for_dsl(capsys, encoders):
+    assert main(["ground", "demo", QUERY, "--json", "--top-k", "1"]) == 0
+    assert json.loads(capsys.readouterr().out)["unread"] == []

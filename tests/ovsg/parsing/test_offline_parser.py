@@ -82,7 +82,7 @@ CASES = [
     ("the chair closest to Zoro", "target @ chair; chair -- closest to [superlative] -- zoro {agent}"),
     (
         "the green cup in between the kettle and the red mug",
-        "target @ green cup; green cup -- between -- kettle & red mug",
+        "target @ cup (green); cup (green) -- between -- kettle & mug (red)",
     ),
     (
         "find the plant that is in the middle of the couch and the tv stand",
@@ -112,7 +112,7 @@ CASES = [
     ),
     (
         "there is a white pillow on the bed. it is the one closest to the wall.",
-        "target @ white pillow; white pillow -- on -- bed; white pillow -- closest to [superlative] -- wall",
+        "target @ pillow (white); pillow (white) -- on -- bed; pillow (white) -- closest to [superlative] -- wall",
     ),
     ("the shelf holding books and plants", "target @ shelf; book -- on -- shelf; plant -- on -- shelf"),
     # two directions in one relation, and corners or sides named before "of"
@@ -289,3 +289,62 @@ def test_time_offline_parse_reports_latency() -> None:
     report = time_offline_parse(["the cup on the table", "the chair closest to the door"], 5)
     assert report["queries"] == 5
     assert 0 < report["p50_ms"] <= report["p95_ms"]
+
+
+# --------------------------------------------------------------------------- attributes, viewpoints, "the one"
+@pytest.mark.parametrize(
+    "text, expected",
+    [
+        ("the light brown box on the floor", "target @ box (light brown); box (light brown) -- on -- floor"),
+        ("a white and blue vase", "target @ vase (blue, white)"),
+        ("the large wooden table", "target @ table (large, wooden)"),
+        ("the orange juice in the fridge", "target @ orange juice; orange juice -- in -- fridge"),
+        ("the coffee table", "target @ coffee table"),
+    ],
+)
+def test_colour_size_and_material_words_are_attributes(parser: OfflineParser, text: str, expected: str) -> None:
+    assert parser.parse(text) == parse_dsl(expected)
+
+
+def test_a_scene_label_keeps_its_attribute_words(parser: OfflineParser) -> None:
+    vocabulary = SceneVocabulary(objects=frozenset({"white board", "chair"}))
+    assert parser.parse("the chair next to the white board", vocabulary) == parse_dsl(
+        "target @ chair; chair -- next to -- white board"
+    )
+
+
+@pytest.mark.parametrize(
+    "text, expected",
+    [
+        (
+            "Facing the sinks, it's the one on the right",
+            "target @ sink; sink -- rightmost [superlative]; view @ -> sink",
+        ),
+        (
+            "when facing the bed choose the lamp on the left",
+            "target @ lamp; lamp -- leftmost [superlative]; view @ -> bed",
+        ),
+        (
+            "if you are standing at the door looking at the windows, the chair on the left",
+            "target @ chair; chair -- leftmost [superlative]; view @ door -> window",
+        ),
+        (
+            "standing in the middle of the room facing the shelves, the correct one is on the right",
+            "target @ shelf; shelf -- rightmost [superlative]; view @ room {region} -> shelf",
+        ),
+    ],
+)
+def test_viewer_clauses_become_the_viewpoint(parser: OfflineParser, text: str, expected: str) -> None:
+    assert parser.parse(text) == parse_dsl(expected)
+
+
+@pytest.mark.parametrize(
+    "text, expected",
+    [
+        ("The smaller of the two mugs.", "target @ mug; mug -- smallest [superlative]"),
+        ("the taller of the lamps by the bed", "target @ lamp; lamp -- tallest [superlative]; lamp -- by -- bed"),
+        ("among the chairs, the brown one", "target @ chair (brown)"),
+    ],
+)
+def test_the_target_compared_with_its_own_kind(parser: OfflineParser, text: str, expected: str) -> None:
+    assert parser.parse(text) == parse_dsl(expected)

@@ -1,0 +1,67 @@
+"""Viewpoints: left and right are the speaker's, from where the query says they stand and look.
+
+A room of our own: a bed against the north wall facing south, two lamps on either side of it
+(west and east), a door in the south-west corner and a window in the east wall.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from ovsg.grounding.config import GroundingConfig
+from ovsg.grounding.engine import Grounder
+from ovsg.scenes.scene_file import parse_scene
+
+
+def box(cx: float, cy: float, sx: float, sy: float, sz: float) -> dict:
+    return {"center": [cx, cy, sz / 2], "size": [sx, sy, sz]}
+
+
+@pytest.fixture(scope="module")
+def bedroom(encoders):
+    doc = {
+        "format": "ovsg-scene",
+        "version": 1,
+        "name": "bedroom",
+        "objects": [
+            {"id": 1, "label": "bed", "box": box(3, 4, 2, 2, 0.5), "front": [0, -1]},
+            {"id": 2, "label": "lamp", "box": box(1.5, 4.5, 0.3, 0.3, 1.2)},  # west of the bed
+            {"id": 3, "label": "lamp", "box": box(4.5, 4.5, 0.3, 0.3, 1.2)},  # east of the bed
+            {"id": 4, "label": "door", "box": box(0.5, 0.2, 1.0, 0.1, 2.0)},
+            {"id": 5, "label": "window", "box": box(5.9, 2.5, 0.1, 1.2, 1.0)},
+        ],
+    }
+    return parse_scene(doc, source="bedroom.json").build(encoders)
+
+
+@pytest.mark.parametrize(
+    "view, left_lamp",
+    [
+        ("", 2),  # world frame: looking north (+y), west is left
+        ("view @ -> bed", 2),  # standing before the bed's front (it faces south), looking north
+        ("view @ -> window", 3),  # looking east from the middle of the room: north is left
+        ("view @ window -> door", 3),  # from the window to the door (south-west): the right hand points north-west
+        ("view @ bed -> door", 3),  # from the bed towards the door (south): east is left
+    ],
+)
+def test_leftmost_is_read_in_the_viewers_frame(bedroom, view, left_lamp):
+    query = "target @ lamp; lamp -- leftmost [superlative]" + (f"; {view}" if view else "")
+    assert Grounder(bedroom, GroundingConfig()).ground(query)[0].node.id == left_lamp
+
+
+def test_left_of_is_read_in_the_viewers_frame(bedroom):
+    """Seen from the bed looking at the door (south), the lamp left of the bed is the eastern one."""
+    grounder = Grounder(bedroom, GroundingConfig(spatial_scorer="rules"))
+    world = grounder.ground("target @ lamp; lamp -- left of -- bed")[0].node.id
+    from_bed = grounder.ground("target @ lamp; lamp -- left of -- bed; view @ bed -> door")[0].node.id
+    assert (world, from_bed) == (2, 3)
+
+
+def test_viewpoint_naming_nothing_in_the_scene_keeps_the_configured_frame(bedroom):
+    grounder = Grounder(bedroom, GroundingConfig())
+    assert grounder._viewer_look(None) is None
+    from ovsg.query.dsl import parse_dsl
+
+    look = grounder._viewer_look(parse_dsl("target @ lamp; view @ -> bed").viewpoint)
+    np.testing.assert_allclose(look, [0.0, 1.0])
