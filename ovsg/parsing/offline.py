@@ -703,13 +703,14 @@ class _Reader:
     def _noun_phrase(self, role: str | None = None) -> _Mention | None:
         """Read a noun phrase at the cursor and move past it; None (cursor unmoved) when there is none."""
         i, n = self.i, len(self.toks)
-        count, superlative, least, possessive_verb = 1, None, False, None
+        count, superlative, least, possessive_verb, other = 1, None, False, None, False
         possessor: list[int] = []
         name: list[int] = []  # token indices of the name
         while i < n:
             tok, word = self.toks[i], self.words[i]
             if not name:
                 if (word in lx.DETERMINERS or tok.tag in {"DT", "PDT", "PRP$"}) and word != "one":
+                    other = other or word in {"other", "another"}
                     i += 1
                     continue
                 if word in lx.NUMBER_WORDS and not self._at_word(i + 1, "of"):
@@ -771,8 +772,11 @@ class _Reader:
         self.i = name[-1] + 1
         last = self.toks[name[-1]]
         plural = last.tag in {"NNS", "NNPS"} and last.word not in lx.PLURALIA_TANTUM
+        node = self._node(name, role)
+        if other and node.type == "object":  # "the other 2 doors": doors, not the one described
+            node = QueryNode(f"other {node.name}", node.type, node.attributes)
         return _Mention(
-            self._node(name, role),
+            node,
             max(count, 2 if plural else 1),
             superlative,
             self._node(possessor, "possessor") if possessor else None,

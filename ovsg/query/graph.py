@@ -62,8 +62,15 @@ class QueryNode:
 
     @property
     def described(self) -> str:
-        """Attributes and name as one phrase ("brown large box"): what a name encoder reads of the node."""
-        return " ".join((*self.attributes, self.name))
+        """Attributes and name as one phrase ("brown large box"): what a name encoder reads of the node.
+
+        "other" is left out: "other door" names a door (one that is not the target, which the
+        engine never pairs with itself).
+        """
+        words = self.name.split()
+        return " ".join(
+            (*self.attributes, *(words[1:] if words[0] in ("other", "another") and len(words) > 1 else words))
+        )
 
 
 @dataclass(frozen=True)

@@ -159,3 +159,10 @@ def test_the_engine_adds_the_pragmatic_prior_to_a_scorer_without_it(demo_graph):
     sofa = next(i for i, n in enumerate(demo_graph.nodes) if n.text == "sofa")
     gaps = proximity(boxes[cups], np.repeat(boxes[[sofa]], len(cups), axis=0))
     assert top.node.id == demo_graph.nodes[cups[int(np.argmin(gaps))]].id
+
+
+def test_other_names_the_kind_and_never_the_candidate_itself(demo_graph):
+    results = Grounder(demo_graph, GroundingConfig(top_k=4)).ground("target @ cup; cup -- near -- other cup")
+    for result in results:
+        matched = result.explanation["edges"][0]["matched"]
+        assert matched["label"] == "cup" and matched["id"] != result.node.id

@@ -348,3 +348,14 @@ def test_viewer_clauses_become_the_viewpoint(parser: OfflineParser, text: str, e
 )
 def test_the_target_compared_with_its_own_kind(parser: OfflineParser, text: str, expected: str) -> None:
     assert parser.parse(text) == parse_dsl(expected)
+
+
+@pytest.mark.parametrize(
+    "text, expected",
+    [
+        ("The door between the other 2 doors.", "target @ door; door -- between -- other door & other door"),
+        ("the picture that is above another picture", "target @ picture; picture -- above -- other picture"),
+    ],
+)
+def test_another_of_the_same_kind_is_an_other_node(parser: OfflineParser, text: str, expected: str) -> None:
+    assert parser.parse(text) == parse_dsl(expected)
