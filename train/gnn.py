@@ -48,7 +48,8 @@ def prepare(cfg: DictConfig) -> Job:
     datamodule.setup("fit")
     data_s = time.perf_counter() - started
     module = GNNScorerLitModule(arch_config(cfg), optim)
-    training = {"loss": "listwise softmax cross-entropy over each query's candidates", "data_seconds": round(data_s, 1)}
+    objective = "listwise softmax cross-entropy over each query's candidates"
+    training = {"objective": objective, "data_seconds": round(data_s, 1)}
     return Job(module, datamodule, finish=partial(_sections, datamodule), training=training)
 
 

@@ -23,9 +23,12 @@ import time
 from collections.abc import Callable, Sequence
 from dataclasses import MISSING, asdict, dataclass, field, fields, make_dataclass
 from pathlib import Path
-from typing import Any, NoReturn, TypeVar
+from typing import TYPE_CHECKING, Any, NoReturn, TypeVar
 
 from omegaconf import DictConfig, OmegaConf
+
+if TYPE_CHECKING:
+    import lightning as L
 
 ROOT = Path(__file__).resolve().parents[1]
 CONFIG_DIR = ROOT / "configs"
@@ -187,11 +190,12 @@ def check_export_sha(path: Path, sha: str) -> None:
 class Job:
     """What a task hands to ``fit_and_export``."""
 
-    module: Any  # a LightningModule holding the ovsg model as ``.model``
-    datamodule: Any
+    #: holds the ovsg model as ``.model``, its hyperparameters as ``hparams`` (model, optim, ...)
+    module: L.LightningModule
+    datamodule: L.LightningDataModule
     #: called with the fitted ovsg model: (card sections of the task, metrics measured after fitting)
     finish: Callable[[Any], tuple[dict[str, Any], dict[str, float]]]
-    #: facts of the training beyond its hyperparameters and the trainer's counts (a loss' description, seconds)
+    #: facts of the training beyond its hyperparameters and the trainer's counts (the objective, seconds)
     training: dict[str, Any] = field(default_factory=dict)
 
 
