@@ -10,9 +10,13 @@ OVSG-J / -S / -L and every other registered graph scorer. ``table.md``, ``table.
 The query text goes through the parser (``--parser offline``, the default); ``--parser
 oracle`` grounds the generated query graph instead, an analysis of grounding alone.
 ``--vocabulary-study`` grounds each query twice, in the standard wording and with object
-synonyms and the SRP's held-out relation wording, and reports both and the change.
-Buildings are independent: ``--workers N`` grounds them in N processes (each loads the
-encoders once); the result does not depend on N.
+synonyms and the SRP's held-out relation wording, and reports both and the change. Each
+query's match table is built once and scored by every method. Buildings are independent:
+``--workers N`` grounds them in N processes (each loads the encoders once). With N > 1 a
+process's encoder cache depends on which buildings it happened to get, and same-label
+objects whose features differ in the last bit may then swap places in a tie (about 0.1
+point on a figure, mostly the semantic baseline); ``--workers 1`` is reproducible bit for bit.
+The tables and files are written by ``ovsg.evaluation.emulated_output``.
 """
 
 from __future__ import annotations
@@ -25,7 +29,7 @@ from collections.abc import Sequence
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -39,26 +43,19 @@ from ovsg.benchmarks.emulated import (
     manifest,
 )
 from ovsg.benchmarks.metrics import THRESHOLDS, TOP_K, QueryOutcome, failed, outcome, summarize
+from ovsg.evaluation.emulated_output import PAPER_METHODS, PAPER_TOP1_BB, format_markdown, method_label, write_outputs
 from ovsg.grounding.config import GroundingConfig, add_spatial_scorer_argument
 from ovsg.query.dsl import format_dsl
 from ovsg.query.graph import QueryGraph
 
+if TYPE_CHECKING:
+    from ovsg.graph.scene_graph import Node
+    from ovsg.grounding.engine import Grounder
+    from ovsg.parsing.vocabulary import SceneVocabulary
+    from ovsg.scorers import MatchTable
+
 log = logging.getLogger(__name__)
 
-#: Table labels of the paper's methods; other registered scorers appear under their own name.
-METHOD_LABELS = {
-    "semantic": "OVIR-3D (semantic)",
-    "jaccard": "OVSG-J",
-    "simpson": "OVSG-S",
-    "likelihood": "OVSG-L",
-    "gnn": "OVSG-GNN (learned)",
-}
-PAPER_METHODS = ("semantic", "jaccard", "simpson", "likelihood")
-#: The paper's ScanNet table: top-1 grounding success (IoU_BB >= 0.5), percent.
-PAPER_TOP1_BB = {
-    "object-only": {"semantic": 38.52, "jaccard": 15.29, "simpson": 40.99, "likelihood": 52.18},
-    "whole": {"semantic": 38.56, "jaccard": 24.33, "simpson": 47.77, "likelihood": 58.85},
-}
 DEFAULT_OUT = Path("results") / "emulated"
 VARIANTS = ("standard", "study")
 
@@ -142,10 +139,6 @@ def resolve_methods(names: Sequence[str] | None) -> list[str]:
     return [m for m in PAPER_METHODS if m in SCORERS] + [m for m in SCORERS.names() if m not in PAPER_METHODS]
 
 
-def method_label(name: str) -> str:
-    return METHOD_LABELS.get(name, name)
-
-
 def command_line(args: argparse.Namespace) -> str:
     """The ``ovsg eval emulated`` command that reproduces this run."""
     parts = ["ovsg eval emulated"]
@@ -219,60 +212,84 @@ class _Worker:
         grounders = {
             m: Grounder(
                 graph,
-                GroundingConfig(method=m, spatial_scorer=s.spatial_scorer, frame=s.frame, top_k=max(TOP_K)),  # type: ignore[arg-type]
+                GroundingConfig(method=m, spatial_scorer=s.spatial_scorer, frame=s.frame, top_k=max(TOP_K)),
                 spatial_scorer=self.spatial,
             )
             for m in s.methods
         }
         truth = {n.key: n for n in graph.nodes}
-        records = []
-        for q in queries:
-            for variant in s.variants:
-                text, gold = (q.study_text, q.study_graph) if variant == "study" else (q.text, q.graph)
-                record: dict[str, Any] = {
-                    "building": q.building,
-                    "index": q.index,
-                    "kind": q.kind,
-                    "variant": variant,
-                    "target": q.target,
-                    "label": q.label,
-                    "unique": q.unique,
-                    "text": text,
-                    "graph": format_dsl(gold),
-                }
-                query: QueryGraph | None = gold
-                if self.parser is not None:
-                    try:
-                        query = self.parser.parse(text, vocabulary)
-                    except ValueError as err:
-                        query, record["parse_error"] = None, str(err)
-                record["parsed"] = format_dsl(query) if query is not None else None
-                record["agrees"] = query is not None and graph_signature(query) == graph_signature(gold)
-                target = truth[q.target]
-                record["methods"] = {}
-                for m, grounder in grounders.items():
-                    entry: dict[str, Any] = {"top": [], "iou_bb": []}
-                    if query is not None:
-                        try:
-                            results = grounder.ground(query, top_k=max(TOP_K))
-                        except ValueError as err:
-                            entry["error"] = str(err)
-                        else:
-                            o = outcome(
-                                q.kind,
-                                [r.node.box for r in results],
-                                target.box,
-                                [r.node.points for r in results],
-                                target.points,
-                            )
-                            entry = {"top": [r.node.key for r in results], "iou_bb": [round(v, 4) for v in o.iou_bb]}
-                            if o.iou_3d is not None:
-                                entry["iou_3d"] = [round(v, 4) for v in o.iou_3d]
-                    else:
-                        entry["error"] = "not parsed"
-                    record["methods"][m] = entry
-                records.append(record)
-        return records
+        return [
+            self._record(q, variant, vocabulary, grounders, truth[q.target]) for q in queries for variant in s.variants
+        ]
+
+    def _record(
+        self,
+        q: EmulatedQuery,
+        variant: str,
+        vocabulary: SceneVocabulary,
+        grounders: dict[str, Grounder],
+        target: Node,
+    ) -> dict[str, Any]:
+        """One query in one wording: what the parser made of it and each method's answers."""
+        text, gold = (q.study_text, q.study_graph) if variant == "study" else (q.text, q.graph)
+        record: dict[str, Any] = {
+            "building": q.building,
+            "index": q.index,
+            "kind": q.kind,
+            "variant": variant,
+            "target": q.target,
+            "label": q.label,
+            "unique": q.unique,
+            "text": text,
+            "graph": format_dsl(gold),
+        }
+        query: QueryGraph | None = gold
+        if self.parser is not None:
+            try:
+                query = self.parser.parse(text, vocabulary)
+            except ValueError as err:
+                query, record["parse_error"] = None, str(err)
+        record["parsed"] = format_dsl(query) if query is not None else None
+        record["agrees"] = query is not None and graph_signature(query) == graph_signature(gold)
+        record["methods"] = answers(grounders, query, target, q.kind)
+        return record
+
+
+def answers(
+    grounders: dict[str, Grounder], query: QueryGraph | None, target: Node, kind: str
+) -> dict[str, dict[str, Any]]:
+    """Every method's answer to one query: the match table is built once and scored by each method.
+
+    The table does not depend on the method (only on the settings every grounder shares), so
+    grounding with each method in turn would build the same table once per method.
+    """
+    if query is None:
+        return {m: {"top": [], "iou_bb": [], "error": "not parsed"} for m in grounders}
+    try:
+        table = next(iter(grounders.values())).match_table(query.star())
+    except ValueError as err:
+        return {m: {"top": [], "iou_bb": [], "error": str(err)} for m in grounders}
+    return {m: _answer(grounder, table, target, kind) for m, grounder in grounders.items()}
+
+
+def _answer(grounder: Grounder, table: MatchTable, target: Node, kind: str) -> dict[str, Any]:
+    """One method's top answers to a match table, with their IoU against the target."""
+    try:
+        nodes = ranked(grounder, table, max(TOP_K))
+    except ValueError as err:
+        return {"top": [], "iou_bb": [], "error": str(err)}
+    o = outcome(kind, [n.box for n in nodes], target.box, [n.points for n in nodes], target.points)
+    entry: dict[str, Any] = {"top": [n.key for n in nodes], "iou_bb": [round(v, 4) for v in o.iou_bb]}
+    if o.iou_3d is not None:
+        entry["iou_3d"] = [round(v, 4) for v in o.iou_3d]
+    return entry
+
+
+def ranked(grounder: Grounder, table: MatchTable, k: int) -> list[Node]:
+    """The ``k`` best candidates of a match table in ``Grounder.ground``'s order (score, name match, index)."""
+    scored = grounder.scorer(table, grounder.config.scoring)
+    order = np.lexsort((table.candidates, table.target_dist, -scored.scores))
+    return [grounder.graph.nodes[table.candidates[i]] for i in order[:k]]
 
 
 _WORKER: _Worker | None = None
@@ -404,151 +421,3 @@ def graph_signature(graph: QueryGraph) -> tuple[Any, ...]:
                 pass
         edges.append((name(e.subject), e.type, meaning, tuple(name(n) for n in e.objects)))
     return (name(graph.target), tuple(sorted(edges)))
-
-
-# ----------------------------------------------------------------------------- output
-def _cell(value: float | None, digits: int = 1) -> str:
-    return "–" if value is None else f"{value:.{digits}f}"
-
-
-def format_markdown(report: dict[str, Any]) -> str:
-    """The paper's table (per variant) with the paper's figures in the caption."""
-    m = report["manifest"]
-    lines = [
-        "# Emulated ScanNet protocol: grounding success (IoU_BB)",
-        "",
-        f"`{report.get('command', 'ovsg eval emulated')}`: {m['buildings']} buildings of "
-        f"{m['config']['rooms_per_building']} ScanNet {m['config']['split']} scans ({m['scans']} distinct scans, "
-        f"{m['objects']} objects, {m['agents']} agents, "
-        f"{m['abstract_relations']} abstract relations), seed {m['seed']}; parser {report['parser']}, spatial scorer "
-        f"{report['spatial_scorer']}, {report['frame']} frame; generator {m['generator']} v{m['version']}.",
-        "",
-    ]
-    for variant, body in report["variants"].items():
-        title = "Standard wording" if variant == "standard" else "Vocabulary study (object synonyms, held-out wording)"
-        lines += [f"## {title}", "", *_variant_table(report, body), ""]
-        q = body["queries"]
-        lines.append(
-            "Queries: "
-            + "; ".join(
-                f"{kind} {q[kind]['n']} ({_cell(q[kind]['unique_pct'])}% uniquely identified by the rules, "
-                f"parse agrees with the generated graph {_cell(q[kind]['parse_agrees_pct'])}%, "
-                f"{q[kind]['not_parsed']} not parsed)"
-                for kind in QUERY_KINDS
-            )
-            + "."
-        )
-        lines.append("")
-    if "study" in report["variants"]:
-        lines += ["## Change with the vocabulary study (top-1 success @0.5, points)", "", *_delta_table(report), ""]
-    paper = PAPER_TOP1_BB
-    lines += [
-        "Top-k @t: share of queries (%) with one of the k best predictions at IoU_BB >= t; mIoU: mean top-1 "
-        "IoU_BB; failed: queries a method could not answer (counted as misses). Paper (Chang et al. 2023, ScanNet, "
-        "top-1 success @0.5): object-only "
-        + " / ".join(f"{method_label(k)} {v:.2f}" for k, v in paper["object-only"].items())
-        + "; whole "
-        + " / ".join(f"{method_label(k)} {v:.2f}" for k, v in paper["whole"].items())
-        + ". IoU_3D: ScanNet ground truth here has no point sets, so it is not reported.",
-        "",
-        f"Time: {report['seconds']['total']:.0f} s ({report['seconds']['generate']:.0f} s generating), "
-        f"{report['workers']} worker(s).",
-    ]
-    return "\n".join(lines)
-
-
-def _variant_table(report: dict[str, Any], body: dict[str, Any]) -> list[str]:
-    """One table per query kind: rows methods, columns top-k success at each threshold, mIoU, failed."""
-    ks, ts = report["top_k"], report["thresholds"]
-    lines: list[str] = []
-    for kind in QUERY_KINDS:
-        n = body["queries"][kind]["n"]
-        head = [f"{kind} (n={n})"] + [f"top-{k} @{t:g}" for k in ks for t in ts] + ["mIoU", "failed"]
-        lines += ["| " + " | ".join(head) + " |", "|---|" + "---:|" * (len(head) - 1)]
-        for row in body["methods"].values():
-            s = row.get(kind)
-            if s is None:
-                cells = ["–"] * (len(ks) * len(ts) + 2)
-            else:
-                cells = [_cell(s["bb"]["success"][f"top-{k}"][f"{t:g}"]) for k in ks for t in ts]
-                cells += [_cell(s["bb"]["mean_iou"], 3), str(s["failed"])]
-            lines.append("| " + " | ".join([row["label"], *cells]) + " |")
-        lines.append("")
-    return lines[:-1]
-
-
-def _top1_at_half(summary: dict[str, Any] | None) -> float | None:
-    return None if summary is None else summary["bb"]["success"]["top-1"]["0.5"]
-
-
-def _delta_table(report: dict[str, Any]) -> list[str]:
-    std, study = report["variants"]["standard"]["methods"], report["variants"]["study"]["methods"]
-    lines = ["| method | object-only standard | object-only study | change | whole standard | whole study | change |"]
-    lines.append("|---|---:|---:|---:|---:|---:|---:|")
-    for m, row in std.items():
-        cells = [row["label"]]
-        for kind in QUERY_KINDS:
-            a, b = _top1_at_half(row.get(kind)), _top1_at_half(study[m].get(kind))
-            cells += [_cell(a), _cell(b), _cell(None if a is None or b is None else b - a)]
-        lines.append("| " + " | ".join(cells) + " |")
-    return lines
-
-
-def plot(report: dict[str, Any], path: Path, variant: str | None = None) -> bool:
-    """Bar chart of success rates (rows top-1/top-3, columns query kinds); False when matplotlib is missing."""
-    try:
-        import matplotlib
-
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-    except ImportError:
-        log.warning("matplotlib is not installed (it comes with the [train] extra): no %s", path.name)
-        return False
-    variant = variant or list(report["variants"])[-1]
-    methods = report["variants"][variant]["methods"]
-    ks, ts = report["top_k"], report["thresholds"]
-    fig, axes = plt.subplots(len(ks), len(QUERY_KINDS), figsize=(11, 3.6 * len(ks)), sharey=True, squeeze=False)
-    width = 0.8 / max(1, len(methods))
-    colours = plt.get_cmap("tab10")
-    x = np.arange(len(ts))
-    for row, k in enumerate(ks):
-        for col, kind in enumerate(QUERY_KINDS):
-            ax = axes[row][col]
-            for i, (m, entry) in enumerate(methods.items()):
-                s = entry.get(kind)
-                values = [s["bb"]["success"][f"top-{k}"][f"{t:g}"] if s else 0.0 for t in ts]
-                pos = x - 0.4 + width * (i + 0.5)
-                ax.bar(pos, values, width, label=entry["label"], color=colours(i))
-                paper = PAPER_TOP1_BB[kind].get(m)
-                if k == 1 and paper is not None and 0.5 in ts:
-                    j = ts.index(0.5)
-                    ax.plot(pos[j], paper, marker="*", color="black", markersize=9, zorder=3)
-            ax.set_xticks(x, [f"IoU ≥ {t:g}" for t in ts])
-            ax.set_title(f"{kind}, top-{k}")
-            ax.set_ylim(0, 100)
-            ax.grid(axis="y", alpha=0.3)
-            if col == 0:
-                ax.set_ylabel("grounding success (%)")
-    handles, labels = axes[0][0].get_legend_handles_labels()
-    handles.append(plt.Line2D([], [], marker="*", color="black", linestyle="none", markersize=9))
-    labels.append("paper, top-1 @0.5")
-    fig.legend(handles, labels, loc="lower center", ncol=len(labels), frameon=False)
-    name = "standard wording" if variant == "standard" else "vocabulary study"
-    fig.suptitle(
-        f"Emulated ScanNet protocol ({name}; parser {report['parser']}, spatial scorer {report['spatial_scorer']})"
-    )
-    fig.tight_layout(rect=(0, 0.06, 1, 0.97))
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return True
-
-
-def write_outputs(report: dict[str, Any], records: Sequence[dict[str, Any]], out: Path) -> None:
-    """``table.md``, ``table.json``, ``table.png`` and ``queries.jsonl`` in ``out``."""
-    out.mkdir(parents=True, exist_ok=True)
-    (out / "table.md").write_text(format_markdown(report) + "\n", encoding="utf-8")
-    (out / "table.json").write_text(json.dumps(report, indent=2) + "\n", encoding="utf-8")
-    with (out / "queries.jsonl").open("w", encoding="utf-8") as f:
-        for r in records:
-            f.write(json.dumps(r) + "\n")
-    plot(report, out / "table.png")

@@ -1,12 +1,15 @@
 """The loop shared by the referring-expression benchmarks: parse, ground, compare with the answer.
 
 Items are grouped by scene so that each ScanNet scan is loaded and encoded once; the
-prediction sees only the scene and the utterance text.
+prediction sees only the scene and the utterance text. ``predict`` gives one ``Prediction``
+per item (the query graph read, the object picked, what went wrong), ``summarize`` turns
+them into the report, and ``format_report`` / ``write_predictions`` print and save them.
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import logging
 import time
 from collections import defaultdict
@@ -16,24 +19,30 @@ from pathlib import Path
 from typing import Any
 
 from ovsg.encoders.encoder_set import EncoderSet
-from ovsg.grounding.config import GroundingConfig, add_spatial_scorer_argument
+from ovsg.grounding.config import GroundingConfig, add_method_argument, add_spatial_scorer_argument
 from ovsg.grounding.engine import Grounder
+from ovsg.parsing.base import ParsedQuery
+from ovsg.query.dsl import format_dsl
 from ovsg.query.graph import QueryGraph
 from ovsg.scenes.scannet import ScanNetScenes
 
 log = logging.getLogger(__name__)
 
-METHODS = ("likelihood", "jaccard", "simpson", "semantic", "gnn")
-
 
 def add_common_arguments(parser: argparse.ArgumentParser, default_frame: str) -> None:
     """Options every referring-expression benchmark takes."""
     parser.add_argument("--scenes", default=None, help="data root with scannet/objects.jsonl.gz (or the file itself)")
-    parser.add_argument("--method", default="likelihood", choices=METHODS)
+    add_method_argument(parser)  # choices: the names in ovsg.scorers.SCORERS
     parser.add_argument("--parser", default="offline", help="query parser (offline, llm)")
     add_spatial_scorer_argument(parser)
     parser.add_argument("--frame", default=default_frame, choices=("world", "anchor"), help="frame of left/right/front")
     parser.add_argument("--limit", type=int, default=None, help="evaluate only the first N utterances")
+    parser.add_argument(
+        "--predictions",
+        default=None,
+        metavar="FILE.jsonl",
+        help="write one JSON line per utterance: query graph, predicted and true id, parsed or not, what was unread",
+    )
     parser.add_argument("--json", action="store_true")
 
 
@@ -45,10 +54,10 @@ def parser_graph_builder(name: str) -> GraphBuilder:
     parser = create_parser(name)
     vocabularies: dict[str, SceneVocabulary] = {}
 
-    def build(item: GroundingItem, graph: Any) -> QueryGraph:
+    def build(item: GroundingItem, graph: Any) -> ParsedQuery:
         if graph.name not in vocabularies:
             vocabularies[graph.name] = SceneVocabulary.from_graph(graph)
-        return parser.parse(item.utterance, vocabularies[graph.name])
+        return parser.parse_with_report(item.utterance, vocabularies[graph.name])
 
     return build
 
@@ -68,18 +77,50 @@ class GroundingItem:
     analysis: dict[str, str] = field(default_factory=dict)
 
 
-#: Builds the query graph of an item (a parser, or an analysis-only oracle); raises ValueError when it cannot.
-GraphBuilder = Callable[[GroundingItem, Any], QueryGraph]
+#: Builds the query graph of an item (a parser, or an analysis-only oracle) with what it could not read;
+#: raises ValueError when it cannot build one.
+GraphBuilder = Callable[[GroundingItem, Any], ParsedQuery]
 
 
-def evaluate(
+@dataclass(frozen=True)
+class Prediction:
+    """What became of one item: the query graph read (None: not parsed), the object picked and why not."""
+
+    item: GroundingItem
+    graph: QueryGraph | None = None
+    predicted: int | None = None
+    #: Why there is no prediction (the parser's or the grounder's message).
+    error: str | None = None
+    #: What the parser could not read: its message when it read nothing, else what its ``ParsedQuery`` reports.
+    unread: tuple[str, ...] = ()
+
+    @property
+    def correct(self) -> bool:
+        return self.predicted is not None and self.predicted == self.item.target_id
+
+    def to_record(self) -> dict[str, Any]:
+        """One line of ``--predictions``."""
+        return {
+            "scan_id": self.item.scene_id,
+            "utterance": self.item.utterance,
+            "graph": format_dsl(self.graph) if self.graph is not None else None,
+            "parsed": self.graph is not None,
+            "unread": list(self.unread),
+            "predicted_id": self.predicted,
+            "true_id": self.item.target_id,
+            "correct": self.correct,
+            "error": self.error,
+        }
+
+
+def predict(
     items: Sequence[GroundingItem],
     build_graph: GraphBuilder,
     data_root: str | Path | None,
     config: GroundingConfig,
     show_progress_bar: bool | None = None,
-) -> dict[str, Any]:
-    """Top-1 accuracy (percent) overall and per tag value, with parse failures counted as misses."""
+) -> list[Prediction]:
+    """One prediction per item, scene by scene (each scan loaded and encoded once), in scene-group order."""
     if not items:
         raise ValueError("no utterances to evaluate")
     from tqdm import tqdm
@@ -92,43 +133,80 @@ def evaluate(
     missing = sorted(s for s in by_scene if s not in set(scans.scene_ids()))
     if missing:
         raise ValueError(f"{len(missing)} scene(s) of the utterances are not in {scans.objects_file}: {missing[:5]}")
-
-    hits: dict[str, dict[str, list[int]]] = defaultdict(lambda: defaultdict(lambda: [0, 0]))
-    correct = failures = 0
-    start = time.perf_counter()
+    predictions = []
     bar = tqdm(total=len(items), unit="utt", disable=show_progress_bar is False, mininterval=1.0)
     for scene_id, scene_items in by_scene.items():
         graph = scans.load(scene_id).build(encoders)
         grounder = Grounder(graph, config)
         for item in scene_items:
-            try:
-                query = build_graph(item, graph)
-                ok = grounder.ground(query, top_k=1)[0].node.id == item.target_id
-            except ValueError as err:
-                failures += 1
-                log.debug("%s %r: %s", scene_id, item.utterance, err)
-                ok = False
-            correct += ok
-            for tag, value in item.tags.items():
-                hits[tag][value][0] += ok
-                hits[tag][value][1] += 1
+            predictions.append(predict_item(item, graph, grounder, build_graph))
             bar.update()
     bar.close()
+    return predictions
+
+
+def predict_item(item: GroundingItem, graph: Any, grounder: Grounder, build_graph: GraphBuilder) -> Prediction:
+    """Parse and ground one item; a parse or grounding failure is a prediction with its message."""
+    try:
+        parsed = build_graph(item, graph)
+    except ValueError as err:
+        log.debug("%s %r: %s", item.scene_id, item.utterance, err)
+        return Prediction(item, error=str(err), unread=(str(err),))
+    try:
+        best = grounder.ground(parsed.graph, top_k=1)[0]
+    except ValueError as err:
+        log.debug("%s %r: %s", item.scene_id, item.utterance, err)
+        return Prediction(item, parsed.graph, error=str(err), unread=parsed.unread)
+    return Prediction(item, parsed.graph, best.node.id, unread=parsed.unread)
+
+
+def summarize(predictions: Sequence[Prediction], method: str, seconds: float) -> dict[str, Any]:
+    """Top-1 accuracy (percent) overall and per tag value; items without a prediction count as misses."""
+    hits: dict[str, dict[str, list[int]]] = defaultdict(lambda: defaultdict(lambda: [0, 0]))
+    for p in predictions:
+        for tag, value in p.item.tags.items():
+            hits[tag][value][0] += p.correct
+            hits[tag][value][1] += 1
     return {
-        "accuracy": round(100.0 * correct / len(items), 2),
-        "n": len(items),
-        "failed_to_parse": failures,
+        "accuracy": round(100.0 * sum(p.correct for p in predictions) / len(predictions), 2),
+        "n": len(predictions),
+        "failed_to_parse": sum(p.error is not None for p in predictions),
         "breakdown": {
             tag: {v: {"accuracy": round(100.0 * h / n, 2), "n": n} for v, (h, n) in sorted(values.items())}
             for tag, values in hits.items()
         },
-        "method": config.method,
-        "seconds": round(time.perf_counter() - start, 1),
+        "method": method,
+        "seconds": round(seconds, 1),
     }
 
 
+def run_benchmark(
+    title: str, items: Sequence[GroundingItem], build_graph: GraphBuilder, parser_label: str, args: argparse.Namespace
+) -> int:
+    """``ovsg eval <benchmark>``: predict, summarise, print the report and write ``--predictions``."""
+    out = Path(args.predictions) if args.predictions else None
+    if out is not None and not out.parent.is_dir():
+        raise FileNotFoundError(f"--predictions: folder {str(out.parent)!r} does not exist")
+    config = GroundingConfig(method=args.method, frame=args.frame, spatial_scorer=args.spatial_scorer)
+    start = time.perf_counter()
+    predictions = predict(items, build_graph, args.scenes, config)
+    report = summarize(predictions, config.method, time.perf_counter() - start)
+    report["parser"] = parser_label
+    if out is not None:
+        write_predictions(out, predictions)
+    print(json.dumps(report, indent=2) if args.json else format_report(title, report))
+    return 0
+
+
+def write_predictions(path: Path, predictions: Sequence[Prediction]) -> None:
+    """One JSON line per prediction (``Prediction.to_record``)."""
+    with path.open("w", encoding="utf-8") as f:
+        for p in predictions:
+            f.write(json.dumps(p.to_record()) + "\n")
+
+
 def format_report(title: str, report: dict[str, Any]) -> str:
-    """A readable table of ``evaluate``'s report."""
+    """A readable table of ``summarize``'s report."""
     lines = [f"{title}: accuracy {report['accuracy']:.2f}% of {report['n']} ({report['failed_to_parse']} not parsed)"]
     for tag, values in report["breakdown"].items():
         lines.append(f"  by {tag}:")

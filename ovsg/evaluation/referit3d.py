@@ -10,19 +10,12 @@ from __future__ import annotations
 import argparse
 import ast
 import csv
-import json
 import re
 from pathlib import Path
 from typing import Any
 
-from ovsg.evaluation.grounding_eval import (
-    GroundingItem,
-    add_common_arguments,
-    evaluate,
-    format_report,
-    parser_graph_builder,
-)
-from ovsg.grounding.config import GroundingConfig
+from ovsg.evaluation.grounding_eval import GroundingItem, add_common_arguments, parser_graph_builder, run_benchmark
+from ovsg.parsing.base import ParsedQuery
 from ovsg.query.graph import QueryEdge, QueryGraph, QueryNode
 
 #: Words that make a ReferIt3D utterance view-dependent (the ReferIt3D paper's list).
@@ -55,12 +48,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     items = read_utterances([Path(p) for p in args.utterances], limit=args.limit)
-    build = oracle_graph if args.oracle_parse else parser_graph_builder(args.parser)
-    config = GroundingConfig(method=args.method, frame=args.frame, spatial_scorer=args.spatial_scorer)
-    report = evaluate(items, build, args.scenes, config)
-    report["parser"] = "oracle (analysis only)" if args.oracle_parse else args.parser
-    print(json.dumps(report, indent=2) if args.json else format_report("ReferIt3D", report))
-    return 0
+    if args.oracle_parse:
+        return run_benchmark("ReferIt3D", items, oracle_graph, "oracle (analysis only)", args)
+    return run_benchmark("ReferIt3D", items, parser_graph_builder(args.parser), args.parser, args)
 
 
 def read_utterances(paths: list[Path], limit: int | None = None) -> list[GroundingItem]:
@@ -106,7 +96,7 @@ _ORACLE_PHRASES = {
 }
 
 
-def oracle_graph(item: GroundingItem, graph: Any) -> QueryGraph:
+def oracle_graph(item: GroundingItem, graph: Any) -> ParsedQuery:
     """Analysis only: the query graph Sr3D's generator meant, from its reference type and anchors."""
     info = item.analysis
     if not {"reference_type", "instance_type", "anchors_types"} <= set(info):
@@ -126,4 +116,4 @@ def oracle_graph(item: GroundingItem, graph: Any) -> QueryGraph:
         edge = QueryEdge(target, _ORACLE_PHRASES[kind], anchors[0])
     else:
         raise ValueError(f"unknown Sr3D reference type {kind!r}")
-    return QueryGraph(target, (edge,))
+    return ParsedQuery(QueryGraph(target, (edge,)))

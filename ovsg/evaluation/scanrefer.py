@@ -12,14 +12,7 @@ import json
 from collections import Counter
 from pathlib import Path
 
-from ovsg.evaluation.grounding_eval import (
-    GroundingItem,
-    add_common_arguments,
-    evaluate,
-    format_report,
-    parser_graph_builder,
-)
-from ovsg.grounding.config import GroundingConfig
+from ovsg.evaluation.grounding_eval import GroundingItem, add_common_arguments, parser_graph_builder, run_benchmark
 from ovsg.scenes.scannet import ScanNetScenes
 
 
@@ -30,11 +23,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     items = read_descriptions(Path(args.descriptions), ScanNetScenes(args.scenes), limit=args.limit)
-    config = GroundingConfig(method=args.method, frame=args.frame, spatial_scorer=args.spatial_scorer)
-    report = evaluate(items, parser_graph_builder(args.parser), args.scenes, config)
-    report["parser"] = args.parser
-    print(json.dumps(report, indent=2) if args.json else format_report("ScanRefer", report))
-    return 0
+    return run_benchmark("ScanRefer", items, parser_graph_builder(args.parser), args.parser, args)
 
 
 def read_descriptions(path: Path, scans: ScanNetScenes, limit: int | None = None) -> list[GroundingItem]:

@@ -81,3 +81,38 @@ def test_methods_are_checked_and_ordered():
     assert emulated.resolve_methods(None)[:4] == ["semantic", "jaccard", "simpson", "likelihood"]
     with pytest.raises(ValueError, match="choose one of"):
         emulated.resolve_methods(["nonsense"])
+
+
+DEMO_QUERIES = (
+    "target @ cup; zoro {agent} -- likes [abstract] -- cup",
+    "target @ cup; cup -- right of -- espresso machine",
+    "target @ cup; cup -- closest to [superlative] -- sofa",
+    "target @ cup; cup -- between -- espresso machine & coffee kettle",
+    "target @ cup; cup -- in -- living room {region}; luffy {agent} -- owns [abstract] -- cup",
+)
+
+
+def test_one_match_table_ranks_as_the_engine_does(demo_graph):
+    """Scoring one table per query by every method gives each method's own ``Grounder.ground`` answer."""
+    from ovsg.grounding.config import GroundingConfig
+    from ovsg.grounding.engine import Grounder
+    from ovsg.query.dsl import parse_dsl
+    from ovsg.scorers import SCORERS
+    from ovsg.spatial.scorer import SPATIAL_SCORERS
+
+    spatial = SPATIAL_SCORERS.get("rules")()
+    grounders = {
+        m: Grounder(demo_graph, GroundingConfig(method=m, spatial_scorer="rules"), spatial) for m in SCORERS.names()
+    }
+    for text in DEMO_QUERIES:
+        query = parse_dsl(text)
+        table = grounders["likelihood"].match_table(query.star())
+        for m, grounder in grounders.items():
+            expected = [r.node.key for r in grounder.ground(query, top_k=3)]
+            assert [n.key for n in emulated.ranked(grounder, table, 3)] == expected, (m, text)
+    target = demo_graph.nodes[0]
+    assert emulated.answers(grounders, None, target, "whole")["semantic"] == {
+        "top": [],
+        "iou_bb": [],
+        "error": "not parsed",
+    }

@@ -43,34 +43,42 @@ def _closest_and_farthest(anchor_label: str, target_label: str):
 def test_oracle_parse_on_a_small_csv(tmp_path, capsys, encoders):
     closest, farthest, n = _closest_and_farthest("toilet", "trash can")
     stim = f"scene0000_00-trash can-{n}-{closest}-x"
+    row = dict(scan_id="scene0000_00", stimulus_id=stim, instance_type="trash can", anchors_types="['toilet']")
     rows = [
-        dict(
-            scan_id="scene0000_00",
-            target_id=closest,
-            utterance="the trash can closest to the toilet",
-            stimulus_id=stim,
-            reference_type="closest",
-            instance_type="trash can",
-            anchors_types="['toilet']",
-        ),
-        dict(
-            scan_id="scene0000_00",
-            target_id=farthest,
-            utterance="the trash can farthest from the toilet",
-            stimulus_id=stim,
-            reference_type="farthest",
-            instance_type="trash can",
-            anchors_types="['toilet']",
-        ),
+        dict(row, target_id=closest, utterance="the trash can closest to the toilet", reference_type="closest"),
+        dict(row, target_id=farthest, utterance="the trash can farthest from the toilet", reference_type="farthest"),
+        # a reference type the oracle has no reading for: not parsed, counted as a miss
+        dict(row, target_id=closest, utterance="the trash can sideways of the toilet", reference_type="sideways"),
     ]
     path = tmp_path / "sr3d_small.csv"
     _write(path, rows)
-    assert main(["eval", "referit3d", "--utterances", str(path), "--oracle-parse", "--json"]) == 0
+    out = tmp_path / "predictions.jsonl"
+    argv = ["eval", "referit3d", "--utterances", str(path), "--oracle-parse", "--json", "--predictions", str(out)]
+    assert main(argv) == 0
     report = json.loads(capsys.readouterr().out)
-    assert report["n"] == 2 and report["accuracy"] == 100.0
-    assert set(report["breakdown"]["reference_type"]) == {"closest", "farthest"}
-    assert report["breakdown"]["difficulty"]["hard" if n > 2 else "easy"]["n"] == 2
-    assert report["breakdown"]["view"]["view-independent"]["n"] == 2
+    assert report["n"] == 3 and report["accuracy"] == 66.67 and report["failed_to_parse"] == 1
+    assert report["breakdown"]["reference_type"]["closest"] == {"accuracy": 100.0, "n": 1}
+    assert report["breakdown"]["reference_type"]["farthest"] == {"accuracy": 100.0, "n": 1}
+    assert report["breakdown"]["difficulty"]["hard" if n > 2 else "easy"]["n"] == 3
+    assert report["breakdown"]["view"]["view-independent"]["n"] == 3
+
+    records = [json.loads(line) for line in out.read_text().splitlines()]
+    assert [r["utterance"] for r in records] == [r["utterance"] for r in rows]
+    first, _, unread = records
+    assert first == {
+        "scan_id": "scene0000_00",
+        "utterance": "the trash can closest to the toilet",
+        "graph": "target @ trash can {object}\ntrash can {object} -- closest to [superlative] -- toilet {object}",
+        "parsed": True,
+        "unread": [],
+        "predicted_id": closest,
+        "true_id": closest,
+        "correct": True,
+        "error": None,
+    }
+    assert unread["parsed"] is False and unread["graph"] is None and unread["correct"] is False
+    assert unread["predicted_id"] is None and unread["true_id"] == closest
+    assert unread["unread"] == [unread["error"]] and "unknown Sr3D reference type 'sideways'" in unread["error"]
 
 
 def test_tags_come_from_optional_columns(tmp_path):

@@ -39,10 +39,27 @@ def test_scanrefer_descriptions_on_a_real_scan(tmp_path, capsys, encoders):
     ]
     path = tmp_path / "scanrefer_small.json"
     path.write_text(json.dumps(entries))
-    assert main(["eval", "scanrefer", "--descriptions", str(path), "--json"]) == 0
+    out = tmp_path / "predictions.jsonl"
+    assert main(["eval", "scanrefer", "--descriptions", str(path), "--json", "--predictions", str(out)]) == 0
     report = json.loads(capsys.readouterr().out)
     assert report["n"] == 2 and report["accuracy"] == 100.0
     assert report["breakdown"]["uniqueness"]["unique"]["n"] == 2
+    records = [json.loads(line) for line in out.read_text().splitlines()]
+    assert [(r["true_id"], r["predicted_id"], r["correct"], r["parsed"]) for r in records] == [
+        (fridge.id, fridge.id, True, True),
+        (toilet.id, toilet.id, True, True),
+    ]
+    assert all(r["unread"] == [] and r["error"] is None and r["graph"].startswith("target @ ") for r in records)
+    assert records[1]["utterance"] == "the toilet in the bathroom area." and records[1]["scan_id"] == "scene0000_00"
+
+
+@needs_data
+def test_predictions_folder_is_checked_before_the_run(tmp_path, capsys):
+    path = tmp_path / "one.json"
+    path.write_text(json.dumps([{"scene_id": "scene0000_00", "object_id": "1", "description": "the chair"}]))
+    argv = ["eval", "scanrefer", "--descriptions", str(path), "--predictions", str(tmp_path / "nope" / "p.jsonl")]
+    assert main(argv) == 2
+    assert "--predictions: folder" in capsys.readouterr().err
 
 
 def test_malformed_descriptions_are_named(tmp_path):
