@@ -183,6 +183,12 @@ GLUE = _word_set("glue")
 PRONOUNS = _word_set("pronouns")
 #: Words that start a "with" construction: "the table with a lamp on it", "that has a lamp on it".
 WITH_WORDS = _patterns(_TABLES.take("with_words", list[str]))
+#: The same construction denied: "without a bag on it", "that doesn't have magazines in front of it".
+NEGATED_WITH_WORDS = _patterns(_TABLES.take("negated_with_words", list[str]))
+#: Words that deny the relation after them: "the table not in the row", "that is never by the door".
+NEGATION_WORDS = _word_set("negation_words")
+#: "a row of tables", "the pile of books": a collective noun before "of" stands for what it collects.
+COLLECTIVE_NOUNS = _word_set("collective_nouns")
 
 # ----------------------------------------------------------------------------- viewpoints and "the one"
 #: A viewer clause: "when|if ... you are standing at X facing|looking at Y".

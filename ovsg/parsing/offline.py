@@ -569,10 +569,16 @@ class _Reader:
         return None
 
     def _with(self, attach: QueryNode) -> tuple[QueryNode, _Repeat | None] | None:
-        """ "with a water bottle behind it", "that has a lamp on it": the named thing is the subject."""
-        end = self._longest(lx.WITH_WORDS, self.i)
+        """ "with a water bottle behind it", "that has a lamp on it": the named thing is the subject.
+
+        Denied ("without a bag on it", "that doesn't have magazines in front of it") the relations
+        are negated.
+        """
+        denied = self._longest(lx.NEGATED_WITH_WORDS, self.i)
+        end = denied if denied is not None else self._longest(lx.WITH_WORDS, self.i)
         if end is None:
             return None
+        negated = denied is not None
         save, self.i = self.i, end
         thing = self._noun_phrase()
         if thing is None:
@@ -590,7 +596,7 @@ class _Reader:
         if found is None or found[0].inverse:
             # a bare "with": the thing is with the target, in it when the target is a room
             for node in things:
-                self._add(node, "in" if attach.type == "region" else "near", attach)
+                self._add(node, "in" if attach.type == "region" else "near", attach, negated=negated)
             return attach, None
         entry, end = found
         phrase = entry.phrase or lx.clean_spatial(self.words[self.i : end])
@@ -601,15 +607,17 @@ class _Reader:
         elif self._noun_phrase_ahead():
             anchor = self._anchor(thing.node) or attach
         for node in things:
-            self._add(node, phrase, anchor)
+            self._add(node, phrase, anchor, negated=negated)
         return attach, None
 
     def _spatial(self, attach: QueryNode) -> tuple[QueryNode, _Repeat | None] | None:
-        found = self._spatial_at(self.i)
+        """A spatial relation; "not" before it ("the table not in the row") denies it."""
+        negated = self.words[self.i] in lx.NEGATION_WORDS and self._spatial_at(self.i + 1) is not None
+        found = self._spatial_at(self.i + negated)
         if found is None:
             return None
         entry, end = found
-        phrase = entry.phrase or lx.clean_spatial(self.words[self.i : end])
+        phrase = entry.phrase or lx.clean_spatial(self.words[self.i + negated : end])
         save, self.i = self.i, end
         anchor = self._anchor(attach)
         if anchor is None:
@@ -619,9 +627,9 @@ class _Reader:
             self.i = save
             return None
         if entry.inverse:
-            self._add(anchor, phrase, attach)
+            self._add(anchor, phrase, attach, negated=negated)
             return attach, (attach, phrase, True)
-        self._add(attach, phrase, anchor)
+        self._add(attach, phrase, anchor, negated=negated)
         return self._next_attach(attach, anchor), (attach, phrase, False)
 
     def _of(self, attach: QueryNode) -> tuple[QueryNode, _Repeat | None] | None:
@@ -767,6 +775,9 @@ class _Reader:
             name.pop()  # "the striped" names nothing; "bottle of" is "bottle" (but "the remote" tagged JJ is kept)
         if not name:
             return None
+        collective = [k for k in range(len(name) - 2) if self.words[name[k]] in lx.COLLECTIVE_NOUNS]
+        if collective and self.words[name[collective[0] + 1]] == "of":
+            name, count = name[collective[0] + 2 :], max(count, 2)  # "the (diagonal) row of tables": the tables
         if len(name) > 1 and self._abstract_verb_at(name[-1] + 1) and not self._dictionary_noun(name[-1]):
             name.pop()  # "the mug zoro likes": an unknown last word before a verb is the one who likes
         self.i = name[-1] + 1
@@ -821,7 +832,8 @@ class _Reader:
         if word == "and":  # "white and blue vase"
             return previous is not None and previous.tag == "JJ" and self._tag_at(i + 1) == "JJ"
         if word == "of":  # "bottle of water"
-            return previous is not None and previous.word in lx.CONTAINER_NOUNS and self._noun_at(i + 1, False)
+            heads = lx.CONTAINER_NOUNS | lx.COLLECTIVE_NOUNS
+            return previous is not None and previous.word in heads and self._noun_at(i + 1, False)
         if previous is not None and previous.word == "of":
             return tok.tag in _NOUN_TAGS or tok.tag in _MODIFIER_TAGS
         if name and self._starts_new_entity(i, name):
@@ -987,6 +999,13 @@ class _Reader:
         return self.i < len(self.toks) and self.words[self.i] in lx.PRONOUNS
 
     # ------------------------------------------------------------------ output
+    @staticmethod
+    def _other_than(subject: QueryNode, node: QueryNode | None) -> QueryNode | None:
+        """A relation between two mentions of one kind links two entities: "the cup next to the cup"."""
+        if node is None or node.key != subject.key or node.type != "object":
+            return node
+        return QueryNode(f"other {node.name}", node.type, node.attributes)
+
     def _add(
         self,
         subject: QueryNode,
@@ -994,9 +1013,11 @@ class _Reader:
         obj: QueryNode | None,
         type_name: str = "spatial",
         obj2: QueryNode | None = None,
+        negated: bool = False,
     ) -> None:
+        obj, obj2 = (self._other_than(subject, node) for node in (obj, obj2))
         try:
-            edge = QueryEdge(subject, phrase, obj, type_name, obj2)
+            edge = QueryEdge(subject, phrase, obj, type_name, obj2, negated=negated)
         except ValueError as err:  # e.g. "the door between the other doors" links door to door
             self.unread.append(f"relation '{phrase}': {err}")
             return

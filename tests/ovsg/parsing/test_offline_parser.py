@@ -226,7 +226,6 @@ def test_text_that_names_nothing_is_a_clear_value_error(parser: OfflineParser, t
         ("on the table", "target @ table", "the sentence shape (the target 'table'"),
         ("go to the nearest chair", "target @ chair", "'nearest' compares distances"),
         ("the chair that is closest", "target @ chair", "'closest' compares distances, but nothing follows"),
-        ("the cup next to the cup", "target @ cup", "relation 'next to'"),
         ("the lamp between the bed and", "target @ lamp", "'between bed' needs two"),
     ],
 )
@@ -355,7 +354,23 @@ def test_the_target_compared_with_its_own_kind(parser: OfflineParser, text: str,
     [
         ("The door between the other 2 doors.", "target @ door; door -- between -- other door & other door"),
         ("the picture that is above another picture", "target @ picture; picture -- above -- other picture"),
+        ("the cup next to the cup", "target @ cup; cup -- next to -- other cup"),
+        ("The table not in the row of tables", "target @ table; table -- !in -- other table"),
     ],
 )
 def test_another_of_the_same_kind_is_an_other_node(parser: OfflineParser, text: str, expected: str) -> None:
+    assert parser.parse(text) == parse_dsl(expected)
+
+
+@pytest.mark.parametrize(
+    "text, expected",
+    [
+        ("the chair without a bag on it", "target @ chair; bag -- !on -- chair"),
+        ("the desk that doesn't have a lamp on it", "target @ desk; lamp -- !on -- desk"),
+        ("the lamp that is not next to the bed", "target @ lamp; lamp -- !next to -- bed"),
+        ("the pile of books on the desk", "target @ book; book -- on -- desk"),
+        ("a row of chairs by the window", "target @ chair; chair -- by -- window"),
+    ],
+)
+def test_negation_and_collective_nouns(parser: OfflineParser, text: str, expected: str) -> None:
     assert parser.parse(text) == parse_dsl(expected)
