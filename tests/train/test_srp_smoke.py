@@ -101,28 +101,23 @@ def test_missing_clip_checkpoint_fails_clearly(tmp_path: Path) -> None:
         train(cfg)
 
 
-@pytest.mark.slow
-def test_multirun_sweep(tmp_path: Path) -> None:
-    """The README's sweep, run as the README runs it (a script, from another folder): two jobs, each exporting
-    inside its own run folder. The sweep is what is tested: the builtin box table and the bare phrase keep
-    the new process's data and phrase encoding small."""
-    cmd = [
-        sys.executable,
-        str(ROOT / "train" / "srp.py"),
-        "-m",
-        "experiment=srp_base",
-        "model.hidden=32,64",
-        "debug=fdr",
-        "eval.limit=128",
-        "data.box_stats=builtin",
-        'model.phrase_templates=["{phrase}"]',
-        f"hydra.sweep.dir={tmp_path}",
-    ]
-    env = {k: v for k, v in os.environ.items() if k not in ("OVSG_REPO_ROOT", "PYTHONPATH")}
-    out = subprocess.run(cmd, capture_output=True, text=True, timeout=600, env=env, cwd=tmp_path)
-    assert out.returncode == 0, out.stderr[-3000:]
-    cards = sorted(tmp_path.glob("*/srp_base.json"))
-    docs = [json.loads(c.read_text()) for c in cards]
+def test_multirun_sweep(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """The README's sweep through the command line's own entry (``main``): two jobs, each exporting inside
+    its own run folder, each card recording its job's override."""
+    from train.srp import main
+
+    argv = ["-m", "experiment=srp_base", "model.hidden=32,64", "debug=fdr", "eval.limit=128", *DATA]
+    monkeypatch.setattr(sys, "argv", ["srp.py", *argv, f"hydra.sweep.dir={tmp_path}"])
+    main()
+    docs = [json.loads(c.read_text()) for c in sorted(tmp_path.glob("*/srp_base.json"))]
     assert [d["model"]["hidden"] for d in docs] == [32, 64]
     assert [d["recipe"]["overrides"][1] for d in docs] == ["model.hidden=32", "model.hidden=64"]
-    assert all(d["model"]["phrase_templates"] == ["{phrase}"] for d in docs)
+
+
+def test_the_script_runs_from_any_folder(tmp_path: Path) -> None:
+    """``python train/srp.py`` as the README runs it, from another folder and with no PYTHONPATH: it composes."""
+    env = {k: v for k, v in os.environ.items() if k not in ("OVSG_REPO_ROOT", "PYTHONPATH")}
+    cmd = [sys.executable, str(ROOT / "train" / "srp.py"), "--cfg", "job", "--resolve", "experiment=srp_clip"]
+    out = subprocess.run(cmd, capture_output=True, text=True, timeout=300, env=env, cwd=tmp_path)
+    assert out.returncode == 0, out.stderr[-3000:]
+    assert "name: srp_clip" in out.stdout and f"root_dir: {ROOT}" in out.stdout
