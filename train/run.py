@@ -232,8 +232,9 @@ def fit_and_export(cfg: DictConfig, prepare: Callable[[DictConfig], Job]) -> dic
     trainer = instantiate(cfg.trainer, callbacks=callbacks, logger=loggers or False)
     for lg in loggers:
         lg.log_hyperparams(OmegaConf.to_container(cfg, resolve=True))
-    trainer.fit(job.module, datamodule=job.datamodule)
-    fit_s = time.perf_counter() - started
+    fit_started = time.perf_counter()
+    trainer.fit(job.module, datamodule=job.datamodule)  # with the data set-up Lightning runs (the SRP's)
+    fit_s = time.perf_counter() - fit_started
     metrics: dict[str, Any] = {k: round(float(v), 5) for k, v in trainer.callback_metrics.items()}
 
     model = job.module.model.eval()
