@@ -66,8 +66,8 @@ class Embeddings(nn.Module):
     def forward(self, ids: Tensor) -> Tensor:
         """Shapes: ids: (B, T) -> (B, T, H)"""
         positions = torch.arange(ids.shape[1], device=ids.device)
-        x = self.word_embeddings(ids) + self.position_embeddings(positions) + self.token_type_embeddings.weight[0]
-        return self.LayerNorm(x)
+        x = self.word_embeddings(ids) + self.token_type_embeddings.weight[0]  # the order transformers adds them in
+        return self.LayerNorm(x + self.position_embeddings(positions))
 
 
 class SelfAttention(nn.Module):
@@ -86,9 +86,9 @@ class SelfAttention(nn.Module):
             return y.view(b, t, self.heads, h // self.heads).transpose(1, 2)  # (B, nh, T, hs)
 
         q, k, v = split(self.query(x)), split(self.key(x)), split(self.value(x))
-        scores = q @ k.transpose(-2, -1) / math.sqrt(h // self.heads)  # (B, nh, T, T)
-        scores = scores.masked_fill(~keep, torch.finfo(scores.dtype).min)
-        y = scores.softmax(dim=-1) @ v  # (B, nh, T, hs)
+        y = F.scaled_dot_product_attention(
+            q, k, v, attn_mask=keep, scale=1 / math.sqrt(h // self.heads)
+        )  # (B, nh, T, hs)
         return y.transpose(1, 2).reshape(b, t, h)
 
 

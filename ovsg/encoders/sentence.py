@@ -59,7 +59,7 @@ class SentenceEncoder(TextEncoder):
         """Shapes: returns (len(texts), dim), unit rows."""
         import torch
 
-        order = np.argsort([-len(t) for t in texts], kind="stable")
+        order = np.argsort([-len(t) for t in texts])  # sentence-transformers' order, so batches pad alike
         out = np.empty((len(texts), self.dim), dtype=np.float32)
         with torch.inference_mode():
             for start in range(0, len(texts), self.batch_size):
