@@ -45,6 +45,7 @@ from ovsg.benchmarks.emulated import (
 from ovsg.benchmarks.metrics import THRESHOLDS, TOP_K, QueryOutcome, failed, outcome, summarize
 from ovsg.evaluation.emulated_output import PAPER_METHODS, PAPER_TOP1_BB, format_markdown, method_label, write_outputs
 from ovsg.grounding.config import GroundingConfig, add_spatial_scorer_argument
+from ovsg.parsing import PARSERS
 from ovsg.query.dsl import format_dsl
 from ovsg.query.graph import QueryGraph
 
@@ -82,7 +83,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--parser",
         default="offline",
-        help="query parser (offline, llm) or 'oracle': the generated graph (analysis only)",
+        choices=[*PARSERS.names(), "oracle"],
+        help="query parser, or 'oracle': the generated graph (analysis only)",
     )
     add_spatial_scorer_argument(parser)
     parser.add_argument("--frame", default="world", choices=("world", "anchor"), help="frame of left/right/front")
@@ -287,8 +289,7 @@ def _answer(grounder: Grounder, table: MatchTable, target: Node, kind: str) -> d
 
 def ranked(grounder: Grounder, table: MatchTable, k: int) -> list[Node]:
     """The ``k`` best candidates of a match table in ``Grounder.ground``'s order (score, name match, index)."""
-    scored = grounder.scorer(table, grounder.config.scoring)
-    order = np.lexsort((table.candidates, table.target_dist, -scored.scores))
+    _, order = grounder.rank(table)
     return [grounder.graph.nodes[table.candidates[i]] for i in order[:k]]
 
 

@@ -21,6 +21,7 @@ from typing import Any
 from ovsg.encoders.encoder_set import EncoderSet
 from ovsg.grounding.config import GroundingConfig, add_method_argument, add_spatial_scorer_argument
 from ovsg.grounding.engine import Grounder
+from ovsg.parsing import PARSERS
 from ovsg.parsing.base import ParsedQuery
 from ovsg.query.dsl import format_dsl
 from ovsg.query.graph import QueryGraph
@@ -33,7 +34,7 @@ def add_common_arguments(parser: argparse.ArgumentParser, default_frame: str) ->
     """Options every referring-expression benchmark takes."""
     parser.add_argument("--scenes", default=None, help="data root with scannet/objects.jsonl.gz (or the file itself)")
     add_method_argument(parser)  # choices: the names in ovsg.scorers.SCORERS
-    parser.add_argument("--parser", default="offline", help="query parser (offline, llm)")
+    parser.add_argument("--parser", default="offline", choices=PARSERS.names(), help="query parser")
     add_spatial_scorer_argument(parser)
     parser.add_argument("--frame", default=default_frame, choices=("world", "anchor"), help="frame of left/right/front")
     parser.add_argument("--limit", type=int, default=None, help="evaluate only the first N utterances")

@@ -97,10 +97,17 @@ class Grounder:
         _warn_unscored(graph)
         star = graph.star()
         table = self.match_table(star)
-        scored = self.scorer(table, self.config.scoring)
-        order = np.lexsort((table.candidates, table.target_dist, -scored.scores))
+        scored, order = self.rank(table)
         k = top_k or self.config.top_k
         return [self._result(star, table, scored, int(i)) for i in order[:k]]
+
+    def rank(self, table: MatchTable) -> tuple[ScoredCandidates, np.ndarray]:
+        """Score a match table; the order of its candidates, best first (score, then name match, then index).
+
+        Shapes: returns scores (C,) inside ``ScoredCandidates`` and order (C,) positions into the candidates.
+        """
+        scored = self.scorer(table, self.config.scoring)
+        return scored, np.lexsort((table.candidates, table.target_dist, -scored.scores))
 
     def match_table(self, query: QueryGraph) -> MatchTable:
         """Candidates of the query's target and the pairs of every query neighbour (see ``MatchTable``)."""
