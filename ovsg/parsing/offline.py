@@ -776,7 +776,8 @@ class _Reader:
         if not name:
             return None
         collective = [k for k in range(len(name) - 2) if self.words[name[k]] in lx.COLLECTIVE_NOUNS]
-        if collective and self.words[name[collective[0] + 1]] == "of":
+        labels = {self._name_text(name, singular) for singular in (True, False)}
+        if collective and self.words[name[collective[0] + 1]] == "of" and not labels & self.vocab.objects:
             name, count = name[collective[0] + 2 :], max(count, 2)  # "the (diagonal) row of tables": the tables
         if len(name) > 1 and self._abstract_verb_at(name[-1] + 1) and not self._dictionary_noun(name[-1]):
             name.pop()  # "the mug zoro likes": an unknown last word before a verb is the one who likes

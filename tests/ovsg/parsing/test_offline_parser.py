@@ -374,3 +374,10 @@ def test_another_of_the_same_kind_is_an_other_node(parser: OfflineParser, text: 
 )
 def test_negation_and_collective_nouns(parser: OfflineParser, text: str, expected: str) -> None:
     assert parser.parse(text) == parse_dsl(expected)
+
+
+def test_a_scene_label_that_is_a_collective_stays_whole(parser: OfflineParser) -> None:
+    vocabulary = SceneVocabulary(objects=frozenset({"stack of chairs", "window"}))
+    assert parser.parse("the stack of chairs under the window", vocabulary) == parse_dsl(
+        "target @ stack of chairs; stack of chairs -- under -- window"
+    )
