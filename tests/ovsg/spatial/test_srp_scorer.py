@@ -104,7 +104,7 @@ def test_card_records_what_it_was_trained_with() -> None:
     card = json.loads(DEFAULT_CHECKPOINT.with_suffix(".json").read_text())
     assert card["arch"] == "srp" and card["text_encoder"]["name"] == "minilm" and card["text_encoder"]["dim"] == 384
     assert card["phrase_table"]["hash"] == load_phrase_table().hash
-    assert card["metrics"]["heldout"]["accuracy"] > 90
+    assert card["metrics"]["heldout/acc"] > 90 and card["git_sha"] and not card["git_sha"].endswith("-dirty")
     assert DEFAULT_CHECKPOINT.stat().st_size < 5_000_000
 
 
