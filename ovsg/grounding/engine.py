@@ -272,7 +272,9 @@ class Grounder:
             if neighbour.nodes:
                 raise GroundingError(f"the superlative {neighbour.edge.phrase!r} takes no reference entity")
             good = goodness(sup, boxes[candidates], look=look)
-            edge_dist = (good.max() - good) / sup.scale
+            # rank r ("second from the left"): the r-th best measure is the one to match
+            wanted = np.sort(good)[::-1][min(neighbour.edge.rank, c) - 1]
+            edge_dist = np.abs(wanted - good) / sup.scale
             return EdgePairs(neighbour, "rank", np.arange(c), candidates, np.zeros(c), edge_dist, np.full(c, -1))
         if not neighbour.nodes:
             raise GroundingError(f"the superlative {neighbour.edge.phrase!r} needs a reference entity")
@@ -411,7 +413,7 @@ class Grounder:
 def _warn_unscored(graph: QueryGraph) -> None:
     """Say which parts of a query graph the engine does not score yet, rather than drop them silently."""
     for edge in graph.edges:
-        if edge.rank != 1:
+        if edge.rank != 1 and edge.objects:
             log.warning("the rank of %r is not used yet: it is grounded as the best (rank 1)", format_edge(edge))
 
 

@@ -187,6 +187,9 @@ WITH_WORDS = _patterns(_TABLES.take("with_words", list[str]))
 NEGATED_WITH_WORDS = _patterns(_TABLES.take("negated_with_words", list[str]))
 #: Words that deny the relation after them: "the table not in the row", "that is never by the door".
 NEGATION_WORDS = _word_set("negation_words")
+#: Ordinals and the directional superlative they rank by: "second from the left" is leftmost, rank 2.
+ORDINAL_WORDS: dict[str, int] = _TABLES.take("ordinal_words", dict[str, int])
+ORDINAL_DIRECTIONS: dict[str, str] = _TABLES.take("ordinal_directions", dict[str, str])
 #: "a row of tables", "the pile of books": a collective noun before "of" stands for what it collects.
 COLLECTIVE_NOUNS = _word_set("collective_nouns")
 

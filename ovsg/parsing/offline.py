@@ -124,6 +124,7 @@ class _Mention:
     superlative: str | None = None
     owner: QueryNode | None = None  # "Zoro's": an agent, or a region ("the kitchen's sink")
     owner_verb: str = "own"  # "Zoro's favourite": like
+    rank: int = 1  # "the second chair from the left": the superlative's rank
 
 
 @PARSERS.register("offline")
@@ -466,7 +467,8 @@ class _Reader:
                 continue
             used = attach
             result = (
-                self._superlative(attach)
+                self._ordinal(attach)
+                or self._superlative(attach)
                 or self._between(attach)
                 or self._abstract_passive(attach)
                 or self._with(attach)
@@ -711,7 +713,7 @@ class _Reader:
     def _noun_phrase(self, role: str | None = None) -> _Mention | None:
         """Read a noun phrase at the cursor and move past it; None (cursor unmoved) when there is none."""
         i, n = self.i, len(self.toks)
-        count, superlative, least, possessive_verb, other = 1, None, False, None, False
+        count, superlative, least, possessive_verb, other, rank, ordinal_at = 1, None, False, None, False, 1, -1
         possessor: list[int] = []
         name: list[int] = []  # token indices of the name
         while i < n:
@@ -720,6 +722,9 @@ class _Reader:
                 if (word in lx.DETERMINERS or tok.tag in {"DT", "PDT", "PRP$"}) and word != "one":
                     other = other or word in {"other", "another"}
                     i += 1
+                    continue
+                if word in lx.ORDINAL_WORDS and self._noun_at(i + 1, allow_one=True):
+                    rank, ordinal_at, i = lx.ORDINAL_WORDS[word], i, i + 1  # "the second chair from the left"
                     continue
                 if word in lx.NUMBER_WORDS and not self._at_word(i + 1, "of"):
                     count, i = max(count, lx.NUMBER_WORDS[word]), i + 1
@@ -739,7 +744,12 @@ class _Reader:
                 if word in lx.SUPERLATIVE_WORDS and self._noun_at(i + 1, allow_one=True):
                     superlative, i = lx.SUPERLATIVE_WORDS[word], i + 1
                     continue
-                if word in lx.SUPERLATIVE_WORDS and self._at_word(i + 1, "of") and self._noun_phrase_ahead(i + 2):
+                if (
+                    word in lx.SUPERLATIVE_WORDS
+                    and word != "middle"  # "the middle of the room" is a place
+                    and self._at_word(i + 1, "of")
+                    and self._noun_phrase_ahead(i + 2)
+                ):
                     self.i = i + 2  # "the larger of the two blackboards"
                     group = self._noun_phrase()
                     assert group is not None  # a noun phrase is ahead
@@ -784,6 +794,12 @@ class _Reader:
         self.i = name[-1] + 1
         last = self.toks[name[-1]]
         plural = last.tag in {"NNS", "NNPS"} and last.word not in lx.PLURALIA_TANTUM
+        if rank != 1:
+            found = self._direction_at(self.i)
+            if found is not None:  # "the second chair from the left": leftmost, rank 2
+                superlative, self.i = found
+            else:  # "the second drawer of the dresser": the ordinal is part of the name
+                name, rank = [ordinal_at, *name], 1
         node = self._node(name, role)
         if other and node.type == "object":  # "the other 2 doors": doors, not the one described
             node = QueryNode(f"other {node.name}", node.type, node.attributes)
@@ -793,7 +809,28 @@ class _Reader:
             superlative,
             self._node(possessor, "possessor") if possessor else None,
             "dislike" if least else (possessive_verb or "own"),
+            rank if superlative is not None else 1,
         )
+
+    def _direction_at(self, i: int) -> tuple[str, int] | None:
+        """ "from the left", "to the right", "on the top": the directional superlative and where it ends."""
+        i += self._at_word(i, "from", "to", "on", "at")
+        i += self._at_word(i, "the")
+        if i < len(self.words) and self.words[i] in lx.ORDINAL_DIRECTIONS:
+            return lx.ORDINAL_DIRECTIONS[self.words[i]], i + 1
+        return None
+
+    def _ordinal(self, attach: QueryNode) -> tuple[QueryNode, _Repeat | None] | None:
+        """ "(that is) second from the left", "the third one to the right": a ranked superlative."""
+        if self.words[self.i] not in lx.ORDINAL_WORDS:
+            return None
+        rank = lx.ORDINAL_WORDS[self.words[self.i]]
+        found = self._direction_at(self.i + 1 + self._at_word(self.i + 1, "one"))
+        if found is None:
+            return None
+        word, self.i = found
+        self._add(self.top or attach, word, None, "superlative", rank=rank)
+        return attach, None
 
     def _after_noun_phrase(self, mention: _Mention) -> None:
         """Note the mention (for "it", and for "the one" when plural); state its owner and superlative."""
@@ -809,7 +846,7 @@ class _Reader:
         if word is None:
             return
         if word not in lx.ANCHORED_SUPERLATIVES:
-            self._add(mention.node, word, None, "superlative")
+            self._add(mention.node, word, None, "superlative", rank=mention.rank)
             return
         preposition = lx.ANCHORED_SUPERLATIVES[word]
         if self._at_word(self.i, "to", "from", "of"):
@@ -1015,10 +1052,11 @@ class _Reader:
         type_name: str = "spatial",
         obj2: QueryNode | None = None,
         negated: bool = False,
+        rank: int = 1,
     ) -> None:
         obj, obj2 = (self._other_than(subject, node) for node in (obj, obj2))
         try:
-            edge = QueryEdge(subject, phrase, obj, type_name, obj2, negated=negated)
+            edge = QueryEdge(subject, phrase, obj, type_name, obj2, negated=negated, rank=rank)
         except ValueError as err:  # e.g. "the door between the other doors" links door to door
             self.unread.append(f"relation '{phrase}': {err}")
             return

@@ -43,6 +43,9 @@ for _words, _sup in [
     ("shortest shorter", Superlative("height", False, 0.2)),
     ("highest higher topmost uppermost", Superlative("z", True, 0.2)),
     ("lowest lower bottommost", Superlative("z", False, 0.2)),
+    ("middle", Superlative("middle", True, 0.3)),
+    ("longest longer", Superlative("length", True, 0.3)),
+    ("widest wider", Superlative("length", True, 0.3)),
     ("leftmost", Superlative("x", False, 0.3)),
     ("rightmost", Superlative("x", True, 0.3)),
     ("frontmost", Superlative("y", False, 0.3)),
@@ -81,6 +84,12 @@ def goodness(
         value = np.log(np.prod(np.maximum(sizes(subject), 1e-3), axis=1)) / 3.0
     elif sup.measure == "height":
         value = sizes(subject)[:, 2]
+    elif sup.measure == "length":  # the longer side of the footprint
+        value = np.max(sizes(subject)[:, :2], axis=1)
+    elif sup.measure == "middle":  # nearest the middle of the compared row, left to right
+        right = np.array([look[1], -look[0]]) if look is not None else np.array([1.0, 0.0])
+        x = centers(subject)[:, :2] @ right
+        value = -np.abs(x - np.median(x))
     elif look is not None and sup.measure in ("x", "y"):
         right = np.array([look[1], -look[0]])
         value = centers(subject)[:, :2] @ (right if sup.measure == "x" else np.asarray(look))

@@ -381,3 +381,17 @@ def test_a_scene_label_that_is_a_collective_stays_whole(parser: OfflineParser) -
     assert parser.parse("the stack of chairs under the window", vocabulary) == parse_dsl(
         "target @ stack of chairs; stack of chairs -- under -- window"
     )
+
+
+@pytest.mark.parametrize(
+    "text, expected",
+    [
+        ("the second chair from the left", "target @ chair; chair -- second leftmost [superlative]"),
+        ("the chair that is third from the right", "target @ chair; chair -- third rightmost [superlative]"),
+        ("the middle pillow on the couch", "target @ pillow; pillow -- middle [superlative]; pillow -- on -- couch"),
+        ("the longest shelf", "target @ shelf; shelf -- longest [superlative]"),
+        ("the chair in the middle of the room", "target @ chair; chair -- in -- room {region}"),
+    ],
+)
+def test_ordinals_and_the_middle_one(parser: OfflineParser, text: str, expected: str) -> None:
+    assert parser.parse(text) == parse_dsl(expected)

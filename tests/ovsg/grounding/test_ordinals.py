@@ -1,0 +1,47 @@
+"""Ordinal ranks ("second from the left"), "the middle one" and "the longest" on a row of our own."""
+
+from __future__ import annotations
+
+import pytest
+
+from ovsg.grounding.config import GroundingConfig
+from ovsg.grounding.engine import Grounder
+from ovsg.scenes.scene_file import parse_scene
+
+
+@pytest.fixture(scope="module")
+def row(encoders):
+    """Four chairs west to east (ids 1-4) and two shelves, the second one long."""
+    chairs = [
+        {"id": k, "label": "chair", "box": {"center": [float(k), 1.0, 0.45], "size": [0.5, 0.5, 0.9]}}
+        for k in (1, 2, 3, 4)
+    ]
+    shelves = [
+        {"id": 5, "label": "shelf", "box": {"center": [1.0, 4.0, 1.0], "size": [0.8, 0.3, 2.0]}},
+        {"id": 6, "label": "shelf", "box": {"center": [3.0, 4.0, 1.0], "size": [2.0, 0.3, 1.2]}},
+    ]
+    doc = {"format": "ovsg-scene", "version": 1, "name": "row", "objects": chairs + shelves}
+    return parse_scene(doc, source="row.json").build(encoders)
+
+
+@pytest.mark.parametrize(
+    "query, expected",
+    [
+        ("target @ chair; chair -- leftmost [superlative]", 1),
+        ("target @ chair; chair -- second leftmost [superlative]", 2),
+        ("target @ chair; chair -- third leftmost [superlative]", 3),
+        ("target @ chair; chair -- second rightmost [superlative]", 3),
+        ("target @ chair; chair -- second rightmost [superlative]; view @ -> shelf", 3),
+        ("target @ chair; chair -- second leftmost [superlative]; view @ shelf -> chair", 3),  # looking south
+        ("target @ shelf; shelf -- longest [superlative]", 6),
+        ("target @ shelf; shelf -- tallest [superlative]", 5),
+    ],
+)
+def test_ranked_superlatives(row, query, expected):
+    assert Grounder(row, GroundingConfig()).ground(query)[0].node.id == expected
+
+
+def test_the_middle_of_three(row):
+    three = "target @ chair; chair -- middle [superlative]; chair -- near -- other chair"
+    top = Grounder(row, GroundingConfig(top_k=2)).ground(three)
+    assert {r.node.id for r in top} == {2, 3}  # four chairs: the two inner ones are the middle
