@@ -153,7 +153,9 @@ def read_query(text: str, vocabulary: SceneVocabulary | None = None) -> ParsedQu
     """Read one query (no result cache); ``ValueError`` only when it names nothing to look for."""
     if not isinstance(text, str) or not text.strip():
         raise ValueError("the query is empty; say what to find, e.g. 'the cup on the kitchen table'")
-    clean = text.replace("\u2019", "'").replace("\u2018", "'").strip()
+    clean = text.replace("\u2019", "'").replace("\u2018", "'").replace("\u201c", '"').replace("\u201d", '"').strip()
+    while len(clean) > 1 and clean[0] == clean[-1] and clean[0] in "'\"":
+        clean = clean[1:-1].strip()  # a query wrapped in quotes: "'the mug on the shelf'"
     if not re.search(r"[A-Za-z]", clean):
         raise ValueError(f"the query {text!r} has no words; say what to find, e.g. 'the cup on the kitchen table'")
     tokens = _tokens(clean)
@@ -318,6 +320,10 @@ class _Reader:
         tok = self.toks[self.i]
         if tok.tag not in _OPENING_TAGS or tok.word in self.scene_words or self._relation_ahead(self.i):
             return False
+        if tok.word in lx.FACE_VERBS | lx.STAND_VERBS and self._noun_phrase_ahead(
+            self.i + 1 + self._at_word(self.i + 1, *lx.VIEW_PREPOSITIONS)
+        ):
+            return False  # "Face the door.", "stand by the window": a viewer clause, not a filler
         return not (tok.title and not tok.initial)  # a name inside the sentence is no filler
 
     def _viewpoint(self) -> bool:

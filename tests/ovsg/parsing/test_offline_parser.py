@@ -395,3 +395,18 @@ def test_a_scene_label_that_is_a_collective_stays_whole(parser: OfflineParser) -
 )
 def test_ordinals_and_the_middle_one(parser: OfflineParser, text: str, expected: str) -> None:
     assert parser.parse(text) == parse_dsl(expected)
+
+
+@pytest.mark.parametrize(
+    "text, expected",
+    [
+        ("'the mug on the shelf'", "target @ mug; mug -- on -- shelf"),
+        ("Face the door. The bin is on the left.", "target @ bin; bin -- leftmost [superlative]; view @ -> door"),
+        (
+            "staring at the sinks from the toilet, you want the towel on the left",
+            "target @ towel; towel -- leftmost [superlative]; view @ toilet -> sink",
+        ),
+    ],
+)
+def test_quotes_and_imperative_viewer_clauses(parser: OfflineParser, text: str, expected: str) -> None:
+    assert parser.parse(text) == parse_dsl(expected)
