@@ -199,8 +199,13 @@ def _parse(args: argparse.Namespace) -> int:
         vocabulary = SceneVocabulary.from_spec(ovsg.load_scene_spec(args.scene, data_root=args.data_root))
     parsed = parse_query_with_report(args.query, args.parser, vocabulary, dsl=False)
     if args.json:
-        doc = {"query": args.query, "parser": args.parser, "graph": ovsg.format_dsl(parsed.graph)}
-        print(json.dumps({**doc, "unread": list(parsed.unread)}, indent=2))
+        doc = {
+            "query": args.query,
+            "parser": args.parser,
+            "graph": ovsg.format_dsl(parsed.graph),
+            "unread": list(parsed.unread),
+        }
+        print(json.dumps(doc, indent=2))
     else:
         print(ovsg.format_dsl(parsed.graph))
     return 0

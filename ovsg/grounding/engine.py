@@ -112,10 +112,10 @@ class Grounder:
     def match_table(self, query: QueryGraph) -> MatchTable:
         """Candidates of the query's target and the pairs of every query neighbour (see ``MatchTable``)."""
         candidates, target_dist = self._candidates(query)
-        look = self._viewer_look(query.viewpoint)
+        view = query.viewpoint
+        look = self._viewer_look(view)
         edges, ignored = [], []
         for neighbour in query.neighbours():
-            view = query.viewpoint
             faced = view is not None and view.position is None and view.facing in neighbour.nodes
             try:
                 pairs = self._edge_pairs(neighbour, candidates, look, faced)
@@ -180,20 +180,27 @@ class Grounder:
         Otherwise the viewer looks from where they stand (the named position, else the middle of
         the scene) to what they face (the named entity, else the middle of the scene). A named
         kind with several members ("facing the sinks") is placed at their mean. None when the
-        two places coincide or a named entity is not in the scene (the configured frame applies).
+        two places coincide or a named entity is not in the scene (the configured frame applies,
+        with a warning).
         """
         if viewpoint is None:
             return None
-        middle = self.graph.centers[:, :2].mean(axis=0)
-        facing = self._place(viewpoint.facing) if viewpoint.facing is not None else middle
-        position = self._place(viewpoint.position) if viewpoint.position is not None else middle
-        if facing is None or position is None:
+        named = {role: node for role, node in (("position", viewpoint.position), ("facing", viewpoint.facing)) if node}
+        members = {role: self._members(node) for role, node in named.items()}
+        missing = [named[role].name for role, found in members.items() if len(found) == 0]
+        if missing:
+            log.warning(
+                "the viewpoint names %s, not in this scene: left/right are read in the %s frame",
+                " and ".join(map(repr, missing)),
+                self.config.frame,
+            )
             return None
-        if viewpoint.position is None:
-            front = self._front(viewpoint.facing)
-            if front is not None:
-                return -front
-        d = facing - position
+        faced = members.get("facing")
+        if "position" not in members and len(faced) == 1 and np.all(np.isfinite(self.graph.facing[faced[0]])):
+            return -self.graph.facing[faced[0]]
+        middle = self.graph.centers[:, :2].mean(axis=0)
+        place = {role: self.graph.centers[found, :2].mean(axis=0) for role, found in members.items()}
+        d = place.get("facing", middle) - place.get("position", middle)
         norm = float(np.linalg.norm(d))
         return d / norm if norm > VIEWER_MIN_DISTANCE else None
 
@@ -203,18 +210,6 @@ class Grounder:
         if len(nodes) == 0 or dist.min() > WEAK_MATCH_DISTANCE:
             return nodes[:0]
         return nodes[dist <= dist.min() + SAME_KIND_DISTANCE]
-
-    def _place(self, node: QueryNode) -> np.ndarray | None:
-        """Where a named entity (or the mean of a named kind) stands. Shapes: returns (2,)."""
-        members = self._members(node)
-        return self.graph.centers[members, :2].mean(axis=0) if len(members) else None
-
-    def _front(self, node: QueryNode) -> np.ndarray | None:
-        """The facing direction (2,) of the one scene entity a node names, when it is known."""
-        members = self._members(node)
-        if len(members) != 1 or not np.all(np.isfinite(self.graph.facing[members[0]])):
-            return None
-        return self.graph.facing[members[0]]
 
     def _anchor_pool(self, node: QueryNode) -> tuple[np.ndarray, np.ndarray]:
         """Scene nodes that may play a query node: those within ``anchor_margin`` of its best name match."""

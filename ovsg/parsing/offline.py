@@ -254,18 +254,18 @@ class _Reader:
         Preference: a name the scene holds, then any object, then an agent or region; the
         relations after it are read as usual. What was skipped is reported as unread.
         """
-        found: list[tuple[int, int, _Mention]] = []
+        found: list[tuple[int, int, int, _Mention]] = []  # (preference, start, end, mention)
         for start in range(len(self.toks)):
             self.i = start
             mention = self._noun_phrase()
             if mention is not None and mention.node.name != "one":
                 rank = 0 if mention.node.name in self.vocab.objects else 1 if mention.node.type == "object" else 2
-                found.append((rank, start, mention))
+                found.append((rank, start, self.i, mention))
         if not found:
             return
-        _, start, mention = min(found, key=lambda f: (f[0], f[1]))
-        self.i, self.ignored = start, [t for t in self.ignored if self.toks.index(t) < start]
-        self._noun_phrase()
+        _, start, self.i, mention = min(found, key=lambda f: (f[0], f[1]))
+        before = {id(t) for t in self.toks[:start]}
+        self.ignored = [t for t in self.ignored if id(t) in before]
         self.target = mention.node
         self._after_noun_phrase(mention)
         self._modifiers(mention.node)
@@ -620,12 +620,13 @@ class _Reader:
 
     def _spatial(self, attach: QueryNode) -> tuple[QueryNode, _Repeat | None] | None:
         """A spatial relation; "not" before it ("the table not in the row") denies it."""
-        negated = self.words[self.i] in lx.NEGATION_WORDS and self._spatial_at(self.i + 1) is not None
-        found = self._spatial_at(self.i + negated)
+        start = self.i + (self.words[self.i] in lx.NEGATION_WORDS)
+        found = self._spatial_at(start)
         if found is None:
             return None
         entry, end = found
-        phrase = entry.phrase or lx.clean_spatial(self.words[self.i + negated : end])
+        negated = start > self.i
+        phrase = entry.phrase or lx.clean_spatial(self.words[start:end])
         save, self.i = self.i, end
         anchor = self._anchor(attach)
         if anchor is None:
@@ -807,8 +808,8 @@ class _Reader:
             else:  # "the second drawer of the dresser": the ordinal is part of the name
                 name, rank = [ordinal_at, *name], 1
         node = self._node(name, role)
-        if other and node.type == "object":  # "the other 2 doors": doors, not the one described
-            node = QueryNode(f"other {node.name}", node.type, node.attributes)
+        if other:  # "the other 2 doors": doors, not the one described
+            node = _other(node)
         return _Mention(
             node,
             max(count, 2 if plural else 1),
@@ -1046,9 +1047,9 @@ class _Reader:
     @staticmethod
     def _other_than(subject: QueryNode, node: QueryNode | None) -> QueryNode | None:
         """A relation between two mentions of one kind links two entities: "the cup next to the cup"."""
-        if node is None or node.key != subject.key or node.type != "object":
+        if node is None or node.key != subject.key:
             return node
-        return QueryNode(f"other {node.name}", node.type, node.attributes)
+        return _other(node)
 
     def _add(
         self,
@@ -1068,6 +1069,11 @@ class _Reader:
             return
         if edge not in self.edges:
             self.edges.append(edge)
+
+
+def _other(node: QueryNode) -> QueryNode:
+    """``other NAME``: another object of the node's kind (the DSL's form); agents and regions are named, not kinds."""
+    return QueryNode(f"other {node.name}", node.type, node.attributes) if node.type == "object" else node
 
 
 #: Opening of a group clause: "among the chairs,", "of all the pillows,".

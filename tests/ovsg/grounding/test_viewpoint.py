@@ -65,3 +65,13 @@ def test_viewpoint_naming_nothing_in_the_scene_keeps_the_configured_frame(bedroo
 
     look = grounder._viewer_look(parse_dsl("target @ lamp; view @ -> bed").viewpoint)
     np.testing.assert_allclose(look, [0.0, 1.0])
+
+
+def test_a_viewpoint_the_scene_lacks_is_a_warning(bedroom, caplog):
+    from ovsg.query.dsl import parse_dsl
+
+    with caplog.at_level("WARNING", logger="ovsg.grounding.engine"):
+        look = Grounder(bedroom, GroundingConfig())._viewer_look(
+            parse_dsl("target @ lamp; view @ -> giraffe").viewpoint
+        )
+    assert look is None and "'giraffe', not in this scene" in caplog.text
