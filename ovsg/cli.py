@@ -15,7 +15,12 @@ from collections.abc import Sequence
 from typing import Any
 
 from ovsg import __version__
-from ovsg.grounding.config import GroundingConfig, add_method_argument, add_spatial_scorer_argument
+from ovsg.grounding.config import (
+    GroundingConfig,
+    add_ablate_argument,
+    add_method_argument,
+    add_spatial_scorer_argument,
+)
 from ovsg.parsing import PARSERS, SceneVocabulary, parse_query, parse_query_with_report
 
 log = logging.getLogger("ovsg")
@@ -56,6 +61,7 @@ def build_parser() -> argparse.ArgumentParser:
     ground.add_argument("--parser", default="offline", choices=PARSERS.names(), help="English query parser")
     add_method_argument(ground)
     add_spatial_scorer_argument(ground)
+    add_ablate_argument(ground)
     ground.add_argument(
         "--frame", default="world", choices=("world", "anchor"), help="frame of left/right/front/behind"
     )
@@ -124,7 +130,13 @@ def _ground(args: argparse.Namespace) -> int:
     import ovsg
 
     # everything the user typed is checked before any encoder or checkpoint loads: a typo fails at once
-    config = GroundingConfig(method=args.method, spatial_scorer=args.spatial_scorer, frame=args.frame, top_k=args.top_k)
+    config = GroundingConfig(
+        method=args.method,
+        spatial_scorer=args.spatial_scorer,
+        frame=args.frame,
+        top_k=args.top_k,
+        ablate=tuple(args.ablate),
+    )
     spec = ovsg.load_scene_spec(args.scene, data_root=args.data_root)
     vocabulary = SceneVocabulary.from_spec(spec)
     parsed = parse_query_with_report(args.query, args.parser, vocabulary, dsl=True if args.dsl else None)

@@ -19,7 +19,12 @@ from pathlib import Path
 from typing import Any
 
 from ovsg.encoders.encoder_set import EncoderSet
-from ovsg.grounding.config import GroundingConfig, add_method_argument, add_spatial_scorer_argument
+from ovsg.grounding.config import (
+    GroundingConfig,
+    add_ablate_argument,
+    add_method_argument,
+    add_spatial_scorer_argument,
+)
 from ovsg.grounding.engine import Grounder
 from ovsg.parsing import PARSERS
 from ovsg.parsing.base import ParsedQuery
@@ -37,6 +42,7 @@ def add_common_arguments(parser: argparse.ArgumentParser, default_frame: str) ->
     parser.add_argument("--parser", default="offline", choices=PARSERS.names(), help="query parser")
     add_spatial_scorer_argument(parser)
     parser.add_argument("--frame", default=default_frame, choices=("world", "anchor"), help="frame of left/right/front")
+    add_ablate_argument(parser)
     parser.add_argument("--limit", type=int, default=None, help="evaluate only the first N utterances")
     parser.add_argument(
         "--predictions",
@@ -188,7 +194,9 @@ def run_benchmark(
     out = Path(args.predictions) if args.predictions else None
     if out is not None and not out.parent.is_dir():
         raise FileNotFoundError(f"--predictions: folder {str(out.parent)!r} does not exist")
-    config = GroundingConfig(method=args.method, frame=args.frame, spatial_scorer=args.spatial_scorer)
+    config = GroundingConfig(
+        method=args.method, frame=args.frame, spatial_scorer=args.spatial_scorer, ablate=tuple(args.ablate)
+    )
     start = time.perf_counter()
     predictions = predict(items, build_graph, args.scenes, config)
     report = summarize(predictions, config.method, time.perf_counter() - start)

@@ -20,6 +20,21 @@ MATCH_TABLE_SETTINGS = (
     "neighbour_k",
 )
 
+#: Parts of grounding that read what people add to a query, each of which an ablation can switch
+#: off (``GroundingConfig.ablate``, ``--ablate PART``) to measure its gain:
+#: query trees (anchors scored by their own relations), negated relations, attribute words
+#: (colour, size), names read against the scene's own labels, viewpoint frames, the polarity of
+#: abstract predicates, and furniture-true spatial relations.
+ABLATABLE_PARTS = (
+    "trees",
+    "negation",
+    "attributes",
+    "scene_names",
+    "viewpoints",
+    "polarity",
+    "furniture_relations",
+)
+
 
 @dataclass(frozen=True)
 class GroundingConfig:
@@ -49,6 +64,8 @@ class GroundingConfig:
     #: ... of which each candidate pairs with its nearest this many.
     neighbour_k: int = 16
     top_k: int = 5
+    #: Parts switched off for an ablation (names in ``ABLATABLE_PARTS``); empty in normal use.
+    ablate: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
         # names are checked against the registries without importing what they name
@@ -68,7 +85,19 @@ class GroundingConfig:
                 raise ValueError(f"GroundingConfig.{name} must be >= 1, got {getattr(self, name)}")
         if self.frame not in ("world", "anchor"):
             raise ValueError(f"GroundingConfig.frame must be 'world' or 'anchor', got {self.frame!r}")
+        object.__setattr__(self, "ablate", tuple(sorted(set(self.ablate))))
+        unknown = [part for part in self.ablate if part not in ABLATABLE_PARTS]
+        if unknown:
+            raise ValueError(
+                f"GroundingConfig.ablate: unknown part(s) {', '.join(map(repr, unknown))}; "
+                f"choose from: {', '.join(ABLATABLE_PARTS)}"
+            )
 
+    def uses(self, part: str) -> bool:
+        """Whether a part of ``ABLATABLE_PARTS`` is switched on (not ablated)."""
+        if part not in ABLATABLE_PARTS:
+            raise ValueError(f"unknown grounding part {part!r}; the parts are: {', '.join(ABLATABLE_PARTS)}")
+        return part not in self.ablate
 
     def match_table_settings(self) -> dict[str, object]:
         """The settings recorded in every ``MatchTable`` (``MATCH_TABLE_SETTINGS``)."""
@@ -79,6 +108,18 @@ def add_method_argument(parser: argparse.ArgumentParser, help: str = "graph scor
     """``--method``, its choices read from ``SCORERS``, defaulting to ``GroundingConfig``'s."""
     default = GroundingConfig().method
     parser.add_argument("--method", default=default, choices=SCORERS.names(), help=f"{help} (default: {default})")
+
+
+def add_ablate_argument(parser: argparse.ArgumentParser) -> None:
+    """``--ablate PART`` (repeatable): switch parts of ``ABLATABLE_PARTS`` off to measure their gain."""
+    parser.add_argument(
+        "--ablate",
+        action="append",
+        default=[],
+        choices=ABLATABLE_PARTS,
+        metavar="PART",
+        help=f"switch a part of grounding off, for ablations (repeatable; one of: {', '.join(ABLATABLE_PARTS)})",
+    )
 
 
 def add_spatial_scorer_argument(parser: argparse.ArgumentParser) -> None:

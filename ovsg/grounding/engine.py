@@ -112,10 +112,13 @@ class Grounder:
     def match_table(self, query: QueryGraph) -> MatchTable:
         """Candidates of the query's target and the pairs of every query neighbour (see ``MatchTable``)."""
         candidates, target_dist = self._candidates(query)
-        view = query.viewpoint
+        view = query.viewpoint if self.config.uses("viewpoints") else None
         look = self._viewer_look(view)
         edges, ignored = [], []
         for neighbour in query.neighbours():
+            if neighbour.edge.negated and not self.config.uses("negation"):
+                ignored.append(f"{format_edge(neighbour.edge)}: negation is ablated")
+                continue
             faced = view is not None and view.position is None and view.facing in neighbour.nodes
             try:
                 pairs = self._edge_pairs(neighbour, candidates, look, faced)

@@ -56,3 +56,10 @@ def test_explanation_says_the_relation_is_negated(demo_graph):
     edge = result.explanation["edges"][0]
     assert edge["query"].startswith("cup {object} -- !on")
     assert 0 < edge["negated_likelihood"] <= 1
+
+
+def test_ablating_negation_leaves_the_relation_out_and_says_so(demo_graph):
+    grounder = Grounder(demo_graph, GroundingConfig(ablate=("negation",)))
+    table = grounder.match_table(parse_dsl("target @ cup; cup -- !on -- shelf"))
+    assert table.edges == []
+    assert table.ignored == ["cup {object} -- !on [spatial] -- shelf {object}: negation is ablated"]

@@ -75,3 +75,8 @@ def test_a_viewpoint_the_scene_lacks_is_a_warning(bedroom, caplog):
             parse_dsl("target @ lamp; view @ -> giraffe").viewpoint
         )
     assert look is None and "'giraffe', not in this scene" in caplog.text
+
+
+def test_ablating_viewpoints_reads_left_in_the_configured_frame(bedroom):
+    grounder = Grounder(bedroom, GroundingConfig(spatial_scorer="rules", ablate=("viewpoints",)))
+    assert grounder.ground("target @ lamp; lamp -- left of -- bed; view @ bed -> door")[0].node.id == 2
