@@ -140,7 +140,7 @@ def _ground(args: argparse.Namespace) -> int:
     spec = ovsg.load_scene_spec(args.scene, data_root=args.data_root)
     vocabulary = SceneVocabulary.from_spec(spec)
     parsed = parse_query_with_report(args.query, args.parser, vocabulary, dsl=True if args.dsl else None)
-    query = parsed.graph.star()
+    query = parsed.graph
     spatial = ovsg.SPATIAL_SCORERS.get(config.spatial_scorer)()
     results = ovsg.Grounder(spec.build(ovsg.EncoderSet.from_config()), config, spatial).ground(query)
     if args.json:
@@ -160,19 +160,7 @@ def _ground(args: argparse.Namespace) -> int:
             f"{rank}. {r.node.text} (id {r.node.id})  score {r.score:.4f}  "
             f"box min {_fmt(r.node.box[:3])} max {_fmt(r.node.box[3:])}"
         )
-        for e in r.explanation["edges"]:
-            m = e["matched"]
-            what = (
-                "no match"
-                if m is None
-                else (
-                    f"{m['label']} (id {m['id']})"
-                    + (f" & {e['matched2']['label']} (id {e['matched2']['id']})" if "matched2" in e else "")
-                    + f" via {e['relation']}: "
-                    f"node {e['node_likelihood']:.3f}, edge {e['edge_likelihood']:.3f}"
-                )
-            )
-            print(f"     {e['query']}  ->  {what}")
+        _print_matched_edges(r.explanation["edges"], indent=5)
     return 0
 
 
@@ -201,6 +189,24 @@ def _demo(args: argparse.Namespace) -> int:
                 + ("no match" if m is None else f"{m['label']} (id {m['id']}) via {e['relation']}")
             )
     return 0
+
+
+def _print_matched_edges(entries: list[dict], indent: int) -> None:
+    """One line per matched relation; an anchor's own relations (a query tree) indented under it."""
+    for e in entries:
+        m = e["matched"]
+        what = (
+            "no match"
+            if m is None
+            else (
+                f"{m['label']} (id {m['id']})"
+                + (f" & {e['matched2']['label']} (id {e['matched2']['id']})" if "matched2" in e else "")
+                + f" via {e['relation']}: "
+                f"node {e['node_likelihood']:.3f}, edge {e['edge_likelihood']:.3f}"
+            )
+        )
+        print(f"{' ' * indent}{e['query']}  ->  {what}")
+        _print_matched_edges(e.get("context", []), indent + 3)
 
 
 def _parse(args: argparse.Namespace) -> int:

@@ -6,6 +6,7 @@ import argparse
 from dataclasses import dataclass
 
 from ovsg.scorers import SCORERS, ScorerParams
+from ovsg.scorers.graph_scorers import TreeReduction
 from ovsg.spatial.frames import FrameName
 from ovsg.spatial.scorer import SPATIAL_SCORERS
 
@@ -18,6 +19,7 @@ MATCH_TABLE_SETTINGS = (
     "max_candidates",
     "anchor_margin",
     "neighbour_k",
+    "tree_reduction",
 )
 
 #: Parts of grounding that read what people add to a query, each of which an ablation can switch
@@ -63,6 +65,10 @@ class GroundingConfig:
     anchor_margin: float = 0.3
     #: ... of which each candidate pairs with its nearest this many.
     neighbour_k: int = 16
+    #: Query trees: an anchor with relations of its own is scored by them, reduced over its pairs by
+    #: the best pair ("max", max-product) or their capped sum ("sum", sum-product); see
+    #: ``ovsg.scorers.graph_scorers.context_likelihood``.
+    tree_reduction: TreeReduction = "max"
     top_k: int = 5
     #: Parts switched off for an ablation (names in ``ABLATABLE_PARTS``); empty in normal use.
     ablate: tuple[str, ...] = ()
@@ -85,6 +91,8 @@ class GroundingConfig:
                 raise ValueError(f"GroundingConfig.{name} must be >= 1, got {getattr(self, name)}")
         if self.frame not in ("world", "anchor"):
             raise ValueError(f"GroundingConfig.frame must be 'world' or 'anchor', got {self.frame!r}")
+        if self.tree_reduction not in ("max", "sum"):
+            raise ValueError(f"GroundingConfig.tree_reduction must be 'max' or 'sum', got {self.tree_reduction!r}")
         object.__setattr__(self, "ablate", tuple(sorted(set(self.ablate))))
         unknown = [part for part in self.ablate if part not in ABLATABLE_PARTS]
         if unknown:

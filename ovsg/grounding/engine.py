@@ -28,8 +28,9 @@ from ovsg.graph.scene_graph import Node, SceneGraph
 from ovsg.graph.types import relation_type
 from ovsg.grounding.config import GroundingConfig
 from ovsg.query.dsl import format_edge, parse_dsl
-from ovsg.query.graph import Neighbour, QueryGraph, QueryNode, Viewpoint
+from ovsg.query.graph import Branch, Neighbour, QueryGraph, QueryNode, Viewpoint
 from ovsg.scorers import SCORERS, EdgePairs, MatchTable, ScoredCandidates
+from ovsg.scorers.graph_scorers import context_likelihood, likelihood
 from ovsg.scorers.match_table import negated_pairs
 from ovsg.spatial.frames import WORLD_LOOK, look_for_anchor, to_frame
 from ovsg.spatial.keywords import UnknownPhraseError
@@ -55,8 +56,23 @@ SAME_KIND_DISTANCE = 0.05
 MAX_SUPERLATIVE_ANCHORS = 64
 
 
+#: The least score a subtree gets, so that an anchor whose own relations all fail still ranks by the rest.
+CONTEXT_FLOOR = 1e-3
+
+
 class GroundingError(ValueError):
     """A query that cannot be grounded in this scene (e.g. no node of the target's type)."""
+
+
+@dataclass(frozen=True)
+class _TreeWalk:
+    """What every level of a query tree's grounding shares: the relations hanging from each query
+    node (by key), the viewpoint and its look direction, and the list of relations left out."""
+
+    hanging: dict[tuple, list[Branch]]
+    viewpoint: Viewpoint | None
+    look: np.ndarray | None
+    ignored: list[str]
 
 
 @dataclass(frozen=True)
@@ -95,11 +111,10 @@ class Grounder:
         """Ranked scene nodes for a query (a ``QueryGraph`` or DSL text), best first."""
         graph = parse_dsl(query) if isinstance(query, str) else query
         _warn_unscored(graph)
-        star = graph.star()
-        table = self.match_table(star)
+        table = self.match_table(graph)
         scored, order = self.rank(table)
         k = top_k or self.config.top_k
-        return [self._result(star, table, scored, int(i)) for i in order[:k]]
+        return [self._result(graph, table, scored, int(i)) for i in order[:k]]
 
     def rank(self, table: MatchTable) -> tuple[ScoredCandidates, np.ndarray]:
         """Score a match table; the order of its candidates, best first (score, then name match, then index).
@@ -110,25 +125,69 @@ class Grounder:
         return scored, np.lexsort((table.candidates, table.target_dist, -scored.scores))
 
     def match_table(self, query: QueryGraph) -> MatchTable:
-        """Candidates of the query's target and the pairs of every query neighbour (see ``MatchTable``)."""
+        """Candidates of the query's target and the pairs of every relation of the target (see ``MatchTable``).
+
+        A query tree is grounded from its leaves up: an anchor with relations of its own is scored
+        by them (``_with_context``), so "the mug left of Anna's laptop" pairs each mug with
+        laptops weighted by how much each is Anna's. With the ``trees`` part ablated, the query is
+        reduced to its star around the target (the paper's matching).
+        """
         candidates, target_dist = self._candidates(query)
+        tree = query.tree() if self.config.uses("trees") else query.star().tree()
+        hanging: dict[tuple, list[Branch]] = {}
+        for branch in tree:
+            hanging.setdefault(branch.parent.key, []).append(branch)
         view = query.viewpoint if self.config.uses("viewpoints") else None
-        look = self._viewer_look(view)
-        edges, ignored = [], []
-        for neighbour in query.neighbours():
-            if neighbour.edge.negated and not self.config.uses("negation"):
-                ignored.append(f"{format_edge(neighbour.edge)}: negation is ablated")
+        ignored: list[str] = []
+        walk = _TreeWalk(hanging, view, self._viewer_look(view), ignored)
+        edges = self._relations(query.target, candidates, walk)
+        return MatchTable(candidates, target_dist, edges, ignored, self.config.match_table_settings())
+
+    def _relations(self, parent: QueryNode, nodes: np.ndarray, walk: _TreeWalk) -> list[EdgePairs]:
+        """The pairs of each relation hanging from a query node, for the scene nodes that may play it."""
+        edges = []
+        for branch in walk.hanging.get(parent.key, []):
+            edge = branch.edge
+            if edge.negated and not self.config.uses("negation"):
+                walk.ignored.append(f"{format_edge(edge)}: negation is ablated")
                 continue
+            neighbour = Neighbour(branch.children, edge, branch.parent_is_subject)
+            view = walk.viewpoint
             faced = view is not None and view.position is None and view.facing in neighbour.nodes
             try:
-                pairs = self._edge_pairs(neighbour, candidates, look, faced)
-                if neighbour.edge.negated:
-                    pairs = negated_pairs(pairs, len(candidates), self.config.scoring.sigma_v)
-                edges.append(pairs)
+                pairs = self._with_context(self._edge_pairs(neighbour, nodes, walk.look, faced), walk)
             except UnknownPhraseError as err:  # one unreadable relation should not sink the whole query
-                log.warning("ignoring the relation %r: %s", format_edge(neighbour.edge), err)
-                ignored.append(f"{format_edge(neighbour.edge)}: {err}")
-        return MatchTable(candidates, target_dist, edges, ignored, self.config.match_table_settings())
+                log.warning("ignoring the relation %r: %s", format_edge(edge), err)
+                walk.ignored.append(f"{format_edge(edge)}: {err}")
+                continue
+            if edge.negated:
+                pairs = negated_pairs(pairs, len(nodes), self.config.scoring.sigma_v)
+            edges.append(pairs)
+        return edges
+
+    def _with_context(self, pairs: EdgePairs, walk: _TreeWalk) -> EdgePairs:
+        """Fold the relations of the pairs' other entities into their node distances.
+
+        Each entity with relations of its own is grounded as a subtree whose candidates are the
+        scene nodes that play it in these pairs; its score s (``context_likelihood``) enters as
+        ``-sigma_v * log s``, so that every graph scorer, and the GNN's features, read an anchor's
+        node likelihood as name match times context.
+        """
+        played = [pairs.scene_node, pairs.scene_node2]
+        contexts: list[MatchTable | None] = []
+        for child, scene in zip(pairs.neighbour.nodes, played):
+            if child.key not in walk.hanging or scene is None or len(scene) == 0:
+                contexts.append(None)
+                continue
+            nodes = np.unique(scene)
+            table = MatchTable(nodes, np.zeros(len(nodes)), self._relations(child, nodes, walk))
+            score = context_likelihood(table, self.config.scoring, self.config.tree_reduction)
+            extra = -self.config.scoring.sigma_v * np.log(np.clip(score, CONTEXT_FLOOR, 1.0))
+            pairs.node_dist = pairs.node_dist + extra[np.searchsorted(nodes, scene)]
+            contexts.append(table)
+        if any(table is not None for table in contexts):
+            pairs.contexts = tuple(contexts)
+        return pairs
 
     # ----------------------------------------------------------------- stage 1
     def _name_distances(self, name: str, type_name: str) -> tuple[np.ndarray, np.ndarray]:
@@ -378,6 +437,13 @@ class Grounder:
         }
         if table.ignored:
             explanation["ignored"] = list(table.ignored)
+        explanation["edges"] = self._edge_entries(table, scored, i)
+        return GroundingResult(node=node, score=float(scored.scores[i]), explanation=explanation)
+
+    def _edge_entries(self, table: MatchTable, scored: ScoredCandidates, i: int) -> list[dict[str, Any]]:
+        """How each relation of candidate ``i`` was matched; an anchor's own relations nest under ``context``."""
+        cfg = self.config
+        entries = []
         for edge, best in zip(table.edges, scored.best_pair):
             entry: dict[str, Any] = {"query": format_edge(edge.neighbour.edge)}
             p = int(best[i])
@@ -386,21 +452,32 @@ class Grounder:
                 entry["negated_likelihood"] = round(float(np.exp(-edge.edge_dist[p] / cfg.scoring.sigma_e)), 4)
             if p < 0 or edge.scene_node[p] < 0:
                 entry["matched"] = None
-            else:
-                nd, ed = float(edge.node_dist[p]), float(edge.edge_dist[p])
-                matched = [edge.scene_node[p]] + ([edge.scene_node2[p]] if edge.scene_node2 is not None else [])
-                entry.update(
-                    matched=_node_ref(self.graph.nodes[matched[0]]),
-                    relation=self._relation_label(edge, p),
-                    node_distance=_rounded(nd),
-                    edge_distance=_rounded(ed),
-                    node_likelihood=round(float(np.exp(-nd / cfg.scoring.sigma_v)), 4),
-                    edge_likelihood=round(float(np.exp(-ed / cfg.scoring.sigma_e)), 4),
+                entries.append(entry)
+                continue
+            nd, ed = float(edge.node_dist[p]), float(edge.edge_dist[p])
+            matched = [int(edge.scene_node[p])] + ([int(edge.scene_node2[p])] if edge.scene_node2 is not None else [])
+            entry.update(
+                matched=_node_ref(self.graph.nodes[matched[0]]),
+                relation=self._relation_label(edge, p),
+                node_distance=_rounded(nd),
+                edge_distance=_rounded(ed),
+                node_likelihood=round(float(np.exp(-nd / cfg.scoring.sigma_v)), 4),
+                edge_likelihood=round(float(np.exp(-ed / cfg.scoring.sigma_e)), 4),
+            )
+            if len(matched) == 2:
+                entry["matched2"] = _node_ref(self.graph.nodes[matched[1]])
+            context = [
+                sub_entry
+                for sub, scene in zip(edge.contexts, matched)
+                if sub is not None
+                for sub_entry in self._edge_entries(
+                    sub, likelihood(sub, cfg.scoring), int(np.searchsorted(sub.candidates, scene))
                 )
-                if len(matched) == 2:
-                    entry["matched2"] = _node_ref(self.graph.nodes[matched[1]])
-            explanation["edges"].append(entry)
-        return GroundingResult(node=node, score=float(scored.scores[i]), explanation=explanation)
+            ]
+            if context:
+                entry["context"] = context
+            entries.append(entry)
+        return entries
 
     def _relation_label(self, edge: EdgePairs, p: int) -> str:
         if edge.kind == "stated":

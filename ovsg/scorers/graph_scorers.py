@@ -8,11 +8,12 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Literal
 
 import numpy as np
 
 from ovsg.registry import Registry
-from ovsg.scorers.match_table import MatchTable, segment_argmax
+from ovsg.scorers.match_table import EdgePairs, MatchTable, segment_argmax
 
 
 @dataclass
@@ -40,9 +41,16 @@ class ScorerParams:
                 raise ValueError(f"{name} must be positive, got {getattr(self, name)}")
 
 
+#: How a subtree's pairs are reduced: the best pair (max-product) or their capped sum (sum-product).
+TreeReduction = Literal["max", "sum"]
 GraphScorer = Callable[[MatchTable, ScorerParams], ScoredCandidates]
 SCORERS: Registry[GraphScorer] = Registry("grounding method")
 SCORERS.add_lazy("gnn", "ovsg.scorers.gnn_scorer")  # the learned scorer; torch loads only when it scores
+
+
+def _pair_likelihood(edge: EdgePairs, cfg: ScorerParams) -> np.ndarray:
+    """L(v_j) L(e_cj) of every pair of one query relation. Shapes: (P,)."""
+    return np.exp(-edge.node_dist / cfg.sigma_v) * np.exp(-edge.edge_dist / cfg.sigma_e)
 
 
 @SCORERS.register("likelihood")
@@ -52,11 +60,32 @@ def likelihood(table: MatchTable, cfg: ScorerParams) -> ScoredCandidates:
     scores = np.exp(-table.target_dist / cfg.sigma_v)
     best_pair = []
     for edge in table.edges:
-        pair = np.exp(-edge.node_dist / cfg.sigma_v) * np.exp(-edge.edge_dist / cfg.sigma_e)
-        best, position = segment_argmax(edge.owner, pair, c)
+        best, position = segment_argmax(edge.owner, _pair_likelihood(edge, cfg), c)
         scores = scores * best
         best_pair.append(position)
     return ScoredCandidates(scores, best_pair)
+
+
+def context_likelihood(table: MatchTable, cfg: ScorerParams, reduction: TreeReduction = "max") -> np.ndarray:
+    """How well each candidate's own relations hold, with its name left out: the score of a subtree.
+
+    An anchor with relations of its own ("Anna's laptop") is scored by them whatever the graph
+    scorer, as OVSG-L would: ``prod_k max_j L(v_j) L(e_j)`` (max-product), or with ``"sum"``
+    ``prod_k min(1, sum_j L(v_j) L(e_j))`` (sum-product, capped at 1 so that many weak pairs
+    cannot beat one good one by more than certainty).
+
+    Shapes: returns (C,) in [0, 1].
+    """
+    c = len(table.candidates)
+    scores = np.ones(c)
+    for edge in table.edges:
+        pair = _pair_likelihood(edge, cfg)
+        if reduction == "max":
+            best, _ = segment_argmax(edge.owner, pair, c)
+        else:
+            best = np.minimum(np.bincount(edge.owner, weights=pair, minlength=c), 1.0)
+        scores = scores * best
+    return scores
 
 
 def _matched_elements(table: MatchTable, cfg: ScorerParams) -> tuple[np.ndarray, list[np.ndarray]]:

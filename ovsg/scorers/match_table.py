@@ -40,6 +40,11 @@ class EdgePairs:
     edge_dist: np.ndarray
     relation: np.ndarray
     scene_node2: np.ndarray | None = None
+    #: Query trees: for each other entity of the relation that has relations of its own ("the
+    #: laptop" in "the mug left of Anna's laptop"), the table of those relations, whose candidates
+    #: are the scene nodes that play the entity here. Their score is already folded into
+    #: ``node_dist``; the tables are kept to explain the matched tree.
+    contexts: tuple[MatchTable | None, ...] = ()
 
 
 @dataclass
@@ -114,4 +119,5 @@ def negated_pairs(pairs: EdgePairs, n_candidates: int, sigma_v: float) -> EdgePa
         edge_dist=-np.log(np.maximum(1.0 - best, NEGATION_FLOOR)),
         relation=take(pairs.relation, -1),
         scene_node2=take(pairs.scene_node2, -1),
+        contexts=pairs.contexts,
     )
