@@ -31,6 +31,7 @@ EVAL_COMMANDS: dict[str, str] = {
     "parse": "ovsg.evaluation.parse_eval",
     "emulated": "ovsg.evaluation.emulated",
     "srp": "ovsg.evaluation.srp_eval",
+    "ablations": "ovsg.evaluation.ablations",
 }
 
 

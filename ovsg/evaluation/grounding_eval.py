@@ -128,6 +128,17 @@ def predict(
     show_progress_bar: bool | None = None,
 ) -> list[Prediction]:
     """One prediction per item, scene by scene (each scan loaded and encoded once), in scene-group order."""
+    return predict_configs(items, build_graph, data_root, {"": config}, show_progress_bar)[""]
+
+
+def predict_configs(
+    items: Sequence[GroundingItem],
+    build_graph: GraphBuilder,
+    data_root: str | Path | None,
+    configs: dict[str, GroundingConfig],
+    show_progress_bar: bool | None = None,
+) -> dict[str, list[Prediction]]:
+    """Predictions of each named config for the same items: every scan is encoded and every item parsed once."""
     if not items:
         raise ValueError("no utterances to evaluate")
     from tqdm import tqdm
@@ -140,13 +151,15 @@ def predict(
     missing = sorted(s for s in by_scene if s not in set(scans.scene_ids()))
     if missing:
         raise ValueError(f"{len(missing)} scene(s) of the utterances are not in {scans.objects_file}: {missing[:5]}")
-    predictions = []
+    predictions: dict[str, list[Prediction]] = {name: [] for name in configs}
     bar = tqdm(total=len(items), unit="utt", disable=show_progress_bar is False, mininterval=1.0)
     for scene_id, scene_items in by_scene.items():
         graph = scans.load(scene_id).build(encoders)
-        grounder = Grounder(graph, config)
+        grounders = {name: Grounder(graph, config) for name, config in configs.items()}
         for item in scene_items:
-            predictions.append(predict_item(item, graph, grounder, build_graph))
+            parsed = parse_item(item, graph, build_graph)
+            for name, grounder in grounders.items():
+                predictions[name].append(ground_parsed(item, parsed, grounder))
             bar.update()
     bar.close()
     return predictions
@@ -154,11 +167,22 @@ def predict(
 
 def predict_item(item: GroundingItem, graph: Any, grounder: Grounder, build_graph: GraphBuilder) -> Prediction:
     """Parse and ground one item; a parse or grounding failure is a prediction with its message."""
+    return ground_parsed(item, parse_item(item, graph, build_graph), grounder)
+
+
+def parse_item(item: GroundingItem, graph: Any, build_graph: GraphBuilder) -> ParsedQuery | Prediction:
+    """The item's query graph, or the failed prediction that says why there is none."""
     try:
-        parsed = build_graph(item, graph)
+        return build_graph(item, graph)
     except ValueError as err:
         log.debug("%s %r: %s", item.scene_id, item.utterance, err)
         return Prediction(item, error=str(err), unread=(str(err),))
+
+
+def ground_parsed(item: GroundingItem, parsed: ParsedQuery | Prediction, grounder: Grounder) -> Prediction:
+    """Ground a parsed item (a failed parse stays the failed prediction it is)."""
+    if isinstance(parsed, Prediction):
+        return parsed
     try:
         best = grounder.ground(parsed.graph, top_k=1)[0]
     except ValueError as err:

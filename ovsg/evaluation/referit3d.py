@@ -32,8 +32,11 @@ VIEW_DEPENDENT_WORDS = {
     "across",
 }
 REQUIRED_COLUMNS = ("scan_id", "target_id", "utterance")
-#: Columns kept for analysis only (``--oracle-parse``), never shown to a parser.
-ANALYSIS_COLUMNS = ("reference_type", "instance_type", "anchors_types")
+#: Columns kept for analysis only (``--oracle-parse``, ``--standard``), never shown to a parser.
+ANALYSIS_COLUMNS = ("reference_type", "instance_type", "anchors_types", "mentions_target_class", "correct_guess")
+#: Nr3D's standard evaluation keeps the utterances that name the target's class and that the
+#: dataset's listener resolved correctly (ReferIt3D, Achlioptas et al. 2020).
+STANDARD_COLUMNS = ("mentions_target_class", "correct_guess")
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -44,10 +47,17 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         action="store_true",
         help="analysis only (Sr3D): build query graphs from the CSV's reference_type and anchor columns",
     )
+    parser.add_argument(
+        "--standard",
+        action="store_true",
+        help="Nr3D's standard filter: only utterances with mentions_target_class and correct_guess both True",
+    )
 
 
 def run(args: argparse.Namespace) -> int:
     items = read_utterances([Path(p) for p in args.utterances], limit=args.limit)
+    if args.standard:
+        items = standard_items(items)
     if args.oracle_parse:
         return run_benchmark("ReferIt3D", items, oracle_graph, "oracle (analysis only)", args)
     return run_benchmark("ReferIt3D", items, parser_graph_builder(args.parser), args.parser, args)
@@ -72,6 +82,13 @@ def read_utterances(paths: list[Path], limit: int | None = None) -> list[Groundi
                 analysis = {k: row[k] for k in ANALYSIS_COLUMNS if row.get(k)}
                 items.append(GroundingItem(row["scan_id"], target, row["utterance"], _tags(row), analysis))
     return items[:limit] if limit is not None else items
+
+
+def standard_items(items: list[GroundingItem]) -> list[GroundingItem]:
+    """Nr3D's standard evaluation set (``STANDARD_COLUMNS`` both True); an error on a CSV without them."""
+    if any(not set(STANDARD_COLUMNS) <= set(item.analysis) for item in items):
+        raise ValueError(f"--standard needs Nr3D's {' and '.join(STANDARD_COLUMNS)} columns in every row")
+    return [item for item in items if all(item.analysis[c].strip().lower() == "true" for c in STANDARD_COLUMNS)]
 
 
 def _tags(row: dict[str, str]) -> dict[str, str]:

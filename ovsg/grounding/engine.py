@@ -23,6 +23,7 @@ import numpy as np
 from scipy.spatial import cKDTree
 from scipy.special import log_expit
 
+from ovsg.graph.polarity import adjust_predicate_distances
 from ovsg.graph.predicates import canonical_predicate
 from ovsg.graph.scene_graph import Node, SceneGraph
 from ovsg.graph.types import relation_type
@@ -151,6 +152,10 @@ class Grounder:
             if edge.negated and not self.config.uses("negation"):
                 walk.ignored.append(f"{format_edge(edge)}: negation is ablated")
                 continue
+            absent = [child.name for child in branch.children if not self._in_scene(child)]
+            if branch.depth > 1 and absent:  # an anchor's relation to something the scene lacks says nothing
+                walk.ignored.append(f"{format_edge(edge)}: nothing in the scene resembles {absent[0]!r}")
+                continue
             neighbour = Neighbour(branch.children, edge, branch.parent_is_subject)
             view = walk.viewpoint
             faced = view is not None and view.position is None and view.facing in neighbour.nodes
@@ -265,6 +270,11 @@ class Grounder:
         d = place.get("facing", middle) - place.get("position", middle)
         norm = float(np.linalg.norm(d))
         return d / norm if norm > VIEWER_MIN_DISTANCE else None
+
+    def _in_scene(self, node: QueryNode) -> bool:
+        """Whether some scene node resembles a query node's name (within ``WEAK_MATCH_DISTANCE``)."""
+        _, dist = self._name_distances(node.described, node.type)
+        return len(dist) > 0 and float(dist.min()) <= WEAK_MATCH_DISTANCE
 
     def _members(self, node: QueryNode) -> np.ndarray:
         """Scene nodes that match a query node's name as well as the best one does (its kind)."""
@@ -419,6 +429,8 @@ class Grounder:
         encoder = self.graph.encoders.for_relation_type(neighbour.edge.type)
         q = encoder.encode_one(canonical_predicate(neighbour.edge.phrase))
         edge_dist = 1.0 - table.features[rows] @ q
+        if self.config.uses("polarity"):
+            edge_dist = adjust_predicate_distances(neighbour.edge.phrase, [table.texts[r] for r in rows], edge_dist)
         other = other_end[rows]
         return EdgePairs(neighbour, "stated", position[own_end[rows]], other, node_dist_of[other], edge_dist, rows)
 

@@ -107,3 +107,13 @@ def test_a_cycle_is_left_out_with_a_warning(office, caplog):
         results = Grounder(office, GroundingConfig(spatial_scorer="rules")).ground(query)
     assert results[0].node.id == 5
     assert "closes a cycle" in caplog.text
+
+
+def test_an_anchors_relation_to_what_the_scene_lacks_is_left_out(office):
+    grounder = Grounder(office, GroundingConfig(spatial_scorer="rules"))
+    table = grounder.match_table(parse_dsl("target @ mug; mug -- on -- desk; desk -- next to -- giraffe"))
+    star = grounder.match_table(parse_dsl("target @ mug; mug -- on -- desk"))
+    assert table.ignored == [
+        "desk {object} -- next to [spatial] -- giraffe {object}: nothing in the scene resembles 'giraffe'"
+    ]
+    np.testing.assert_allclose(table.edges[0].node_dist, star.edges[0].node_dist)
