@@ -126,25 +126,33 @@ def synthetic_scene(n_objects: int, rng: np.random.Generator) -> SceneSpec:
 
 
 def sample_queries(spec: SceneSpec, n: int, rng: np.random.Generator) -> list[QueryGraph]:
-    """Queries whose relations hold in the scene (checked with the geometric rules)."""
+    """Queries whose relations hold in the scene (checked with the geometric rules), in a mix of kinds.
+
+    Besides the target's relation to a nearby object, its room and an agent's relation, a query
+    may carry what people add: a chain (the anchor's own relation to its nearest object), a
+    negated relation (one that the rules say fails) and a size attribute (the larger or smaller
+    half of the target's label), so the timings cover query trees and attributes.
+    """
     objects = [node for node in spec.nodes if node.type == "object"]
     regions = [node for node in spec.nodes if node.type == "region"]
     boxes = np.stack([o.box for o in objects])
+    volumes = np.prod(boxes[:, 3:] - boxes[:, :3], axis=1)
+    labels = np.array([o.text for o in objects])
     stated = {r.object: r for r in spec.relations}
     queries = []
     for i in rng.permutation(len(objects))[: 4 * n]:
         target = objects[int(i)]
-        t = QueryNode(target.text)
+        same = labels == target.text
+        size = "large" if volumes[i] >= np.median(volumes[same]) else "small"
+        t = QueryNode(target.text, attributes=(size,) if same.sum() > 1 and rng.random() < 0.3 else ())
         edges = []
-        gaps = box_gap(boxes, target.box[None])
-        for j in np.argsort(gaps)[1:6]:
-            anchor = objects[int(j)]
-            if anchor.text == target.text:
-                continue
-            rel = next((r for r in QUERY_RELATIONS if holds(r, target.box[None], anchor.box[None])[0]), None)
-            if rel:
-                edges.append(QueryEdge(t, RELATION_PHRASES[rel[0]], QueryNode(anchor.text)))
-                break
+        anchor_edge = _holding_edge(objects, boxes, int(i), t)
+        if anchor_edge is not None:
+            edges.append(anchor_edge[0])
+            if rng.random() < 0.5:  # a chain: the anchor's own relation
+                chain = _holding_edge(objects, boxes, anchor_edge[1], anchor_edge[0].object, avoid=target.text)
+                if chain is not None:
+                    edges.append(chain[0])
         room = next((r for r in regions if holds(("in",), target.box[None], r.box[None])[0]), None)
         if room is not None and rng.random() < 0.5:
             edges.append(QueryEdge(t, "in", QueryNode(room.text, "region")))
@@ -152,11 +160,34 @@ def sample_queries(spec: SceneSpec, n: int, rng: np.random.Generator) -> list[Qu
             rel = stated[target.key]
             agent = next(node for node in spec.nodes if node.key == rel.subject)
             edges.append(QueryEdge(QueryNode(agent.text, "agent"), rel.predicate, t, "abstract"))
+        if edges and rng.random() < 0.25:  # a negated relation: "not under" a label it is not under
+            other = labels[int(rng.integers(len(labels)))]
+            anchors = boxes[labels == other]
+            if (
+                other != target.text
+                and not holds(("under",), np.broadcast_to(target.box, anchors.shape), anchors).any()
+            ):
+                edges.append(QueryEdge(t, "under", QueryNode(other), negated=True))
         if edges:
             queries.append(QueryGraph(t, tuple(edges)))
         if len(queries) == n:
             break
     return queries
+
+
+def _holding_edge(
+    objects: list[Node], boxes: np.ndarray, i: int, subject: QueryNode, avoid: str = ""
+) -> tuple[QueryEdge, int] | None:
+    """A relation that holds from object ``i`` to one of its 5 nearest objects of another label, and that object."""
+    gaps = box_gap(boxes, boxes[i][None])
+    for j in np.argsort(gaps)[1:6]:
+        anchor = objects[int(j)]
+        if anchor.text in (objects[i].text, avoid, subject.name):
+            continue
+        rel = next((r for r in QUERY_RELATIONS if holds(r, boxes[i][None], boxes[j][None])[0]), None)
+        if rel:
+            return QueryEdge(subject, RELATION_PHRASES[rel[0]], QueryNode(anchor.text)), int(j)
+    return None
 
 
 def time_scene(

@@ -103,7 +103,7 @@ def test_subtree_score_is_folded_into_the_anchor_node_distance(office):
 
 def test_a_cycle_is_left_out_with_a_warning(office, caplog):
     query = "target @ mug; mug -- on -- desk; desk -- next to -- trash bin; trash bin -- near -- mug"
-    with caplog.at_level("WARNING"):
+    with caplog.at_level("WARNING", logger="ovsg.query.graph"):
         results = Grounder(office, GroundingConfig(spatial_scorer="rules")).ground(query)
     assert results[0].node.id == 5
     assert "closes a cycle" in caplog.text
