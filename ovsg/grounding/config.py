@@ -26,7 +26,8 @@ MATCH_TABLE_SETTINGS = (
 #: off (``GroundingConfig.ablate``, ``--ablate PART``) to measure its gain:
 #: query trees (anchors scored by their own relations), negated relations, attribute words
 #: (colour, size), names read against the scene's own labels, viewpoint frames, the polarity of
-#: abstract predicates, and furniture-true spatial relations.
+#: abstract predicates, furniture-true spatial relations, and relations to parts of an entity
+#: ("in the corner of the room", read from the whole's box).
 ABLATABLE_PARTS = (
     "trees",
     "negation",
@@ -35,6 +36,7 @@ ABLATABLE_PARTS = (
     "viewpoints",
     "polarity",
     "furniture_relations",
+    "entity_parts",
 )
 
 

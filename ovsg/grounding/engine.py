@@ -35,6 +35,7 @@ from ovsg.scorers.graph_scorers import context_likelihood, likelihood
 from ovsg.scorers.match_table import negated_pairs
 from ovsg.spatial.frames import WORLD_LOOK, look_for_anchor, to_frame
 from ovsg.spatial.keywords import UnknownPhraseError
+from ovsg.spatial.parts import part_distance, part_word
 from ovsg.spatial.rules import between_fraction
 from ovsg.spatial.scorer import SPATIAL_SCORERS, SpatialScorer, is_comparative, pragmatic_log_prior
 from ovsg.spatial.superlatives import goodness, read_superlative
@@ -57,6 +58,11 @@ SAME_KIND_DISTANCE = 0.05
 MAX_SUPERLATIVE_ANCHORS = 64
 
 
+#: A relation to a part of a whole ("in the corner of the room") is judged on this share of the
+#: whole's footprint diagonal ...
+PART_SCALE_SHARE = 0.15
+#: ... and never on less than this many metres.
+PART_MIN_SCALE = 0.2
 #: The least score a subtree gets, so that an anchor whose own relations all fail still ranks by the rest.
 CONTEXT_FLOOR = 1e-3
 
@@ -152,15 +158,20 @@ class Grounder:
             if edge.negated and not self.config.uses("negation"):
                 walk.ignored.append(f"{format_edge(edge)}: negation is ablated")
                 continue
+            part = self._part_relation(branch, walk)
             absent = [child.name for child in branch.children if not self._in_scene(child)]
-            if branch.depth > 1 and absent:  # an anchor's relation to something the scene lacks says nothing
+            # an anchor's relation to something the scene lacks says nothing about the anchor
+            if branch.depth > 1 and absent and part is None:
                 walk.ignored.append(f"{format_edge(edge)}: nothing in the scene resembles {absent[0]!r}")
                 continue
             neighbour = Neighbour(branch.children, edge, branch.parent_is_subject)
             view = walk.viewpoint
             faced = view is not None and view.position is None and view.facing in neighbour.nodes
             try:
-                pairs = self._with_context(self._edge_pairs(neighbour, nodes, walk.look, faced), walk)
+                if part is not None:
+                    pairs = self._part_pairs(neighbour, nodes, *part)
+                else:
+                    pairs = self._with_context(self._edge_pairs(neighbour, nodes, walk.look, faced), walk)
             except UnknownPhraseError as err:  # one unreadable relation should not sink the whole query
                 log.warning("ignoring the relation %r: %s", format_edge(edge), err)
                 walk.ignored.append(f"{format_edge(edge)}: {err}")
@@ -169,6 +180,46 @@ class Grounder:
                 pairs = negated_pairs(pairs, len(nodes), self.config.scoring.sigma_v)
             edges.append(pairs)
         return edges
+
+    def _part_relation(self, branch: Branch, walk: _TreeWalk) -> tuple[str, QueryNode | None] | None:
+        """(part, whole) when a relation places its parent at a part of something ("in the corner of the room").
+
+        The relation's entity must be named by a part word (``ovsg.spatial.parts``) that no scene
+        node resembles; its whole is what the part's own relation names ("corner -- in -- room"),
+        else None (the room the parent is in).
+        """
+        if not self.config.uses("entity_parts") or branch.edge.type != "spatial" or len(branch.children) != 1:
+            return None
+        child = branch.children[0]
+        part = part_word(child.name)
+        if not branch.parent_is_subject or part is None or self._in_scene(child):
+            return None
+        if any(word in branch.edge.phrase.split() for word in ("far", "away", "farther", "further")):
+            return None
+        wholes = [b.children[0] for b in walk.hanging.get(child.key, []) if len(b.children) == 1]
+        return part, (wholes[0] if wholes else None)
+
+    def _part_pairs(self, neighbour: Neighbour, nodes: np.ndarray, part: str, whole: QueryNode | None) -> EdgePairs:
+        """Each node with the wholes near it, scored by how close it is to the whole's ``part``.
+
+        The edge distance is the distance in metres over ``PART_SCALE_SHARE`` of the whole's
+        footprint diagonal (at least ``PART_MIN_SCALE``), so a corner of a room is judged on a
+        room's scale and a corner of a desk on a desk's.
+        """
+        if whole is not None:
+            pool, pool_dist = self._anchor_pool(whole)
+        else:
+            pool = self.graph.of_type("region")
+            pool_dist = np.zeros(len(pool))
+        if len(pool) == 0:
+            raise UnknownPhraseError(f"nothing in the scene to find the {part} of")
+        owner, pos = self._nearest(nodes, pool, self.config.neighbour_k)
+        other = pool[pos]
+        boxes = self.graph.boxes
+        metres = part_distance(part, boxes[nodes[owner]], boxes[other])
+        diagonal = np.linalg.norm(boxes[other, 3:5] - boxes[other, :2], axis=1)
+        edge_dist = metres / np.maximum(PART_MIN_SCALE, PART_SCALE_SHARE * diagonal)
+        return EdgePairs(neighbour, "pose", owner, other, pool_dist[pos], edge_dist, np.full(len(owner), -1))
 
     def _with_context(self, pairs: EdgePairs, walk: _TreeWalk) -> EdgePairs:
         """Fold the relations of the pairs' other entities into their node distances.
