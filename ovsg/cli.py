@@ -21,6 +21,7 @@ from ovsg.grounding.config import (
     add_method_argument,
     add_spatial_scorer_argument,
 )
+from ovsg.grounding.documents import ground_document, parse_document
 from ovsg.parsing import PARSERS, SceneVocabulary, parse_query, parse_query_with_report
 
 log = logging.getLogger("ovsg")
@@ -32,6 +33,8 @@ EVAL_COMMANDS: dict[str, str] = {
     "emulated": "ovsg.evaluation.emulated",
     "srp": "ovsg.evaluation.srp_eval",
 }
+#: Other commands that live in their own modules, built the same way (``add_arguments``, ``run``).
+COMMANDS: dict[str, str] = {"serve": "ovsg.serve.command"}
 
 
 def _add_scene_args(p: argparse.ArgumentParser) -> None:
@@ -93,6 +96,10 @@ def build_parser() -> argparse.ArgumentParser:
     bench.add_argument("--data-root", default=None, help="for the ScanNet scene row (skipped when the data is absent)")
     bench.add_argument("--json", action="store_true")
 
+    for name, module_name in COMMANDS.items():
+        module = importlib.import_module(module_name)
+        module.add_arguments(sub.add_parser(name, parents=[common], help=module.__doc__.strip().splitlines()[0]))
+
     evaluate = sub.add_parser("eval", parents=[common], help="evaluate on a benchmark")
     eval_sub = evaluate.add_subparsers(dest="benchmark", required=True)
     for name, module_name in EVAL_COMMANDS.items():
@@ -115,6 +122,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             return _parse(args)
         if args.command == "show":
             return _show(args)
+        if args.command in COMMANDS:
+            return importlib.import_module(COMMANDS[args.command]).run(args)
         if args.command == "eval":
             return importlib.import_module(EVAL_COMMANDS[args.benchmark]).run(args)
         return _bench(args)
@@ -144,14 +153,7 @@ def _ground(args: argparse.Namespace) -> int:
     spatial = ovsg.SPATIAL_SCORERS.get(config.spatial_scorer)()
     results = ovsg.Grounder(spec.build(ovsg.EncoderSet.from_config()), config, spatial).ground(query)
     if args.json:
-        doc = {
-            "query": args.query,
-            "graph": ovsg.format_dsl(query),
-            "unread": list(parsed.unread),
-            "method": args.method,
-            "results": [r.to_dict() for r in results],
-        }
-        print(json.dumps(doc, indent=2))
+        print(json.dumps(ground_document(args.query, query, parsed.unread, args.method, results), indent=2))
         return 0
     print("query graph:\n  " + ovsg.format_dsl(query).replace("\n", "\n  "))
     print(f"method: {args.method}   scene: {spec.name}")
@@ -211,13 +213,7 @@ def _parse(args: argparse.Namespace) -> int:
         vocabulary = SceneVocabulary.from_spec(ovsg.load_scene_spec(args.scene, data_root=args.data_root))
     parsed = parse_query_with_report(args.query, args.parser, vocabulary, dsl=False)
     if args.json:
-        doc = {
-            "query": args.query,
-            "parser": args.parser,
-            "graph": ovsg.format_dsl(parsed.graph),
-            "unread": list(parsed.unread),
-        }
-        print(json.dumps(doc, indent=2))
+        print(json.dumps(parse_document(args.query, args.parser, parsed), indent=2))
     else:
         print(ovsg.format_dsl(parsed.graph))
     return 0

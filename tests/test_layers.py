@@ -26,7 +26,9 @@ LAYERS: list[tuple[str, ...]] = [
     ("grounding",),
     ("benchmarks",),
     ("evaluation",),
-    ("bench", "cli", "__init__"),
+    ("session",),
+    ("batch", "view"),
+    ("bench", "cli", "serve", "__init__"),
 ]
 #: torch-only leaf: any layer may import it; it imports only the first layer.
 LEAF = "models"

@@ -23,7 +23,7 @@ EXPECTED_ID = 8
 #: Packages only training, sweeps or the learned graph scorer need; the default path must not import them.
 TRAINING_STACK = ("lightning", "pytorch_lightning", "hydra", "omegaconf", "wandb", "torch_geometric")
 #: Imported by nothing on the default path either (the MiniLM forward pass is ovsg.encoders.bert).
-SLOW_TO_IMPORT = ("sentence_transformers", "transformers")
+SLOW_TO_IMPORT = ("sentence_transformers", "transformers", "fastapi", "uvicorn", "plotly")
 
 BLOCKER = """
 import importlib.abc, sys
