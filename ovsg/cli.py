@@ -44,6 +44,18 @@ def _add_scene_args(p: argparse.ArgumentParser) -> None:
     )
 
 
+def _add_batch_args(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--queries",
+        metavar="FILE",
+        default=None,
+        help="ground every query of FILE (text: one a line; JSONL: 'query' and optional 'id') instead of QUERY",
+    )
+    p.add_argument(
+        "-o", "--output", default=None, help="with --queries: write the JSONL results here (default: stdout)"
+    )
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="ovsg", description="Context-aware entity grounding with open-vocabulary 3D scene graphs."
@@ -58,8 +70,10 @@ def build_parser() -> argparse.ArgumentParser:
     ground.add_argument(
         "query",
         metavar="QUERY",
+        nargs="?",
         help="the query in English ('the cup on the table') or the DSL ('target @ cup; cup -- on -- table')",
     )
+    _add_batch_args(ground)
     ground.add_argument("--dsl", action="store_true", help="read the query as DSL (default: when it has 'target @')")
     ground.add_argument("--parser", default="offline", choices=PARSERS.names(), help="English query parser")
     add_method_argument(ground)
@@ -138,6 +152,11 @@ def main(argv: Sequence[str] | None = None) -> int:
 def _ground(args: argparse.Namespace) -> int:
     import ovsg
 
+    if (args.query is None) == (args.queries is None):
+        raise ValueError("give either QUERY or --queries FILE (one of them)")
+    if args.queries is not None:
+        return _ground_batch(args)
+
     # everything the user typed is checked before any encoder or checkpoint loads: a typo fails at once
     config = GroundingConfig(
         method=args.method,
@@ -175,6 +194,35 @@ def _ground(args: argparse.Namespace) -> int:
                 )
             )
             print(f"     {e['query']}  ->  {what}")
+    return 0
+
+
+def _ground_batch(args: argparse.Namespace) -> int:
+    from ovsg.batch import ground_batch, read_queries, write_batch
+    from ovsg.session import GroundOptions, Session
+
+    options = GroundOptions(
+        method=args.method,
+        top_k=args.top_k,
+        parser=args.parser,
+        spatial_scorer=args.spatial_scorer,
+        frame=args.frame,
+        dsl=True if args.dsl else None,
+        ablate=tuple(args.ablate),
+    )
+    options.config()  # a bad flag fails before the file or any encoder is read
+    queries = read_queries(args.queries)
+    session = Session(data_root=args.data_root)
+    scene = session.load(args.scene, name="batch").name
+    out = sys.stdout if args.output is None else open(args.output, "w", encoding="utf-8")  # noqa: SIM115
+    try:
+        written, failed = write_batch(ground_batch(session, scene, queries, options), out)
+    finally:
+        if out is not sys.stdout:
+            out.close()
+    if failed:
+        print(f"ovsg: {failed} of {written} queries could not be grounded (their lines have 'error')", file=sys.stderr)
+        return 1
     return 0
 
 

@@ -94,10 +94,12 @@ class Session:
     lock: threading.RLock = field(default_factory=threading.RLock)
     _spatial: dict[str, SpatialScorer] = field(default_factory=dict)
 
-    def load(self, source: str) -> LoadedScene:
-        """Load a scene as ``ovsg ground`` reads SCENE; it is named by what was typed (a file by its stem)."""
+    def load(self, source: str, name: str | None = None) -> LoadedScene:
+        """Load a scene as ``ovsg ground`` reads SCENE; unless named, it is called what was typed (a file by its
+        stem)."""
         spec = load_scene_spec(source, data_root=self.data_root)
-        name = Path(source).stem if source.endswith(".json") else source
+        if name is None:
+            name = Path(source).stem if source.endswith(".json") else source
         return self.add(scene_name(name), spec, source)
 
     def add(self, name: str, spec: SceneSpec, source: str) -> LoadedScene:
