@@ -109,6 +109,12 @@ def build_parser() -> argparse.ArgumentParser:
     bench.add_argument("--seed", type=int, default=0)
     bench.add_argument("--data-root", default=None, help="for the ScanNet scene row (skipped when the data is absent)")
     bench.add_argument("--json", action="store_true")
+    bench.add_argument(
+        "--serve", action="store_true", help="measure `ovsg serve` over HTTP instead (latency and throughput)"
+    )
+    bench.add_argument(
+        "--clients", type=int, nargs="+", default=[1, 4, 16], help="with --serve: numbers of concurrent clients"
+    )
 
     for name, module_name in COMMANDS.items():
         module = importlib.import_module(module_name)
@@ -291,6 +297,9 @@ def _show(args: argparse.Namespace) -> int:
 def _bench(args: argparse.Namespace) -> int:
     from ovsg.bench import run_benchmark
 
+    if args.serve:
+        return _bench_serve(args)
+
     report: dict[str, Any] = run_benchmark(
         sizes=args.sizes, queries=args.queries, seed=args.seed, data_root=args.data_root
     )
@@ -308,6 +317,26 @@ def _bench(args: argparse.Namespace) -> int:
     if report["srp_batch"] is not None:
         srp = report["srp_batch"]
         print(f"SRP, one batch of {srp['pairs']} pose pairs: p50 {srp['p50_ms']:.2f} ms, p95 {srp['p95_ms']:.2f} ms")
+    return 0
+
+
+def _bench_serve(args: argparse.Namespace) -> int:
+    from ovsg.serve.bench import run_serve_benchmark
+
+    report = run_serve_benchmark(args.clients, queries=args.queries, seed=args.seed, data_root=args.data_root)
+    if args.json:
+        print(json.dumps(report, indent=2))
+        return 0
+    print(
+        f"ovsg serve, POST /ground: {report['scene']} ({report['objects']} objects), {report['queries']} DSL queries; "
+        f"{report['cpus']} CPUs, load average {report['load_average_1min'][0]} -> {report['load_average_1min'][1]}"
+    )
+    print(f"{'clients':>8}{'requests':>10}{'p50 ms':>9}{'p95 ms':>9}{'queries/s':>11}")
+    for row in report["rows"]:
+        print(
+            f"{row['clients']:>8}{row['requests']:>10}{row['p50_ms']:>9.2f}{row['p95_ms']:>9.2f}"
+            f"{row['queries_per_s']:>11.1f}"
+        )
     return 0
 
 

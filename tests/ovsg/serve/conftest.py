@@ -10,9 +10,8 @@ import pytest
 
 pytest.importorskip("fastapi", reason="the server needs the 'serve' extra (fastapi, uvicorn)")
 
-from serve_helpers import Server, free_port, server_env  # noqa: E402
-
 from ovsg.scenes import DEMO_SCENE, default_data_root  # noqa: E402
+from ovsg.serve.process import ServerProcess  # noqa: E402
 
 #: The largest ScanNet scan (132 objects); a scene file stands in where the shared data is absent.
 SCANNET_SCENE = "scene0673_04"
@@ -39,8 +38,8 @@ def scene_sources(tmp_path_factory: pytest.TempPathFactory) -> list[str]:
 
 
 @pytest.fixture(scope="module")
-def server(scene_sources: list[str]) -> Iterator[Server]:
-    running = Server([*scene_sources, "--upload-bytes", "200000"], free_port(), server_env()).start()
+def server(scene_sources: list[str]) -> Iterator[ServerProcess]:
+    running = ServerProcess([*scene_sources, "--upload-bytes", "200000"], extra_env={"OMP_NUM_THREADS": "1"}).start()
     yield running
     if running.process is not None and running.process.poll() is None:
         running.stop()

@@ -11,10 +11,10 @@ from pathlib import Path
 
 import httpx
 import pytest
-from serve_helpers import Server, free_port, server_env
 
 from ovsg.cli import main
 from ovsg.scenes import DEMO_SCENE, SceneFileError, parse_scene
+from ovsg.serve.process import ServerProcess
 from ovsg.session import GroundOptions, Session
 
 #: (scene index into scene_sources, query, options): English and DSL, every kind of relation, several methods.
@@ -62,7 +62,7 @@ def expected(scene_sources: list[str], encoders) -> list[dict]:
     return answers
 
 
-def test_ground_is_the_json_of_ovsg_ground(server: Server, capsys, encoders) -> None:
+def test_ground_is_the_json_of_ovsg_ground(server: ServerProcess, capsys, encoders) -> None:
     query = "the mug Zoro likes, right of the espresso machine"
     assert main(["ground", "demo", query, "--json", "--top-k", "3", "--method", "jaccard"]) == 0
     cli = json.loads(capsys.readouterr().out)
@@ -70,13 +70,13 @@ def test_ground_is_the_json_of_ovsg_ground(server: Server, capsys, encoders) -> 
     assert answer.status_code == 200 and same_answer(answer.json(), cli)
 
 
-def test_parse_is_the_json_of_ovsg_parse(server: Server, capsys) -> None:
+def test_parse_is_the_json_of_ovsg_parse(server: ServerProcess, capsys) -> None:
     assert main(["parse", "the chair closest to the door", "--json"]) == 0
     answer = httpx.post(f"{server.url}/parse", json={"query": "the chair closest to the door"})
     assert answer.status_code == 200 and answer.json() == json.loads(capsys.readouterr().out)
 
 
-def test_concurrent_clients_get_their_own_answers(server: Server, scene_sources: list[str], expected) -> None:
+def test_concurrent_clients_get_their_own_answers(server: ServerProcess, scene_sources: list[str], expected) -> None:
     """Every concurrent answer is the server's own answer to that request asked alone (exactly), and that is
     the one-process answer."""
     alone = [httpx.post(f"{server.url}/ground", json=_body(scene_sources, *r)).json() for r in REQUESTS]
@@ -99,7 +99,7 @@ def test_concurrent_clients_get_their_own_answers(server: Server, scene_sources:
     assert not wrong, f"{len(wrong)} of {TOTAL} answers differ from the answer asked alone, e.g. {wrong[:3]}"
 
 
-def test_scenes_are_listed_uploaded_and_deleted(server: Server) -> None:
+def test_scenes_are_listed_uploaded_and_deleted(server: ServerProcess) -> None:
     doc = json.loads(DEMO_SCENE.read_text())
     names = [s["name"] for s in httpx.get(f"{server.url}/scenes").json()["scenes"]]
     assert names[0] == "demo" and len(names) == 3
@@ -114,7 +114,7 @@ def test_scenes_are_listed_uploaded_and_deleted(server: Server) -> None:
     assert httpx.delete(f"{server.url}/scenes/flat-2").status_code == 404
 
 
-def test_malformed_scene_upload_is_refused_as_a_scene_file_would_be(server: Server) -> None:
+def test_malformed_scene_upload_is_refused_as_a_scene_file_would_be(server: ServerProcess) -> None:
     doc = json.loads(DEMO_SCENE.read_text())
     doc["objects"][2]["box"] = {"min": [1, 1, 1], "max": [0, 2, 2]}
     with pytest.raises(SceneFileError) as in_process:
@@ -129,7 +129,7 @@ def test_malformed_scene_upload_is_refused_as_a_scene_file_would_be(server: Serv
     assert "bad" not in httpx.get(f"{server.url}/health").json()["scenes"]
 
 
-def test_oversized_upload_is_refused(server: Server) -> None:
+def test_oversized_upload_is_refused(server: ServerProcess) -> None:
     big = b'{"name": "' + b"x" * 300_000 + b'"}'
     declared = httpx.post(f"{server.url}/scenes", params={"name": "big"}, content=big)
     assert declared.status_code == 413 and declared.json()["error"]["field"] == "body"
@@ -149,13 +149,13 @@ def test_oversized_upload_is_refused(server: Server) -> None:
         ({"scene": "demo", "query": "x" * 3000}, "query", "at most 2000"),
     ],
 )
-def test_bad_requests_get_a_4xx_naming_the_field(server: Server, body: dict, field: str, words: str) -> None:
+def test_bad_requests_get_a_4xx_naming_the_field(server: ServerProcess, body: dict, field: str, words: str) -> None:
     answer = httpx.post(f"{server.url}/ground", json=body)
     assert 400 <= answer.status_code < 500
     assert answer.json()["error"]["field"] == field and words in answer.json()["error"]["message"]
 
 
-def test_a_client_disconnecting_mid_request_harms_no_one(server: Server) -> None:
+def test_a_client_disconnecting_mid_request_harms_no_one(server: ServerProcess) -> None:
     body = json.dumps({"scene": "demo", "query": "the cup closest to the sofa"}).encode()
     head = f"POST /ground HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\nContent-Length: {len(body)}\r\n\r\n"
     for sent in (head.encode() + body[:10], head.encode() + body):  # mid-body, then before reading the answer
@@ -165,7 +165,16 @@ def test_a_client_disconnecting_mid_request_harms_no_one(server: Server) -> None
     assert answer.status_code == 200 and answer.json()["results"][0]["id"] == 8
 
 
-def test_a_restarted_server_answers_the_same(server: Server) -> None:
+def test_bench_measures_every_request(server: ServerProcess) -> None:
+    from ovsg.serve.bench import REQUESTS_PER_CLIENT, _measure
+
+    body = json.dumps({"scene": "demo", "query": "the cup closest to the sofa"}).encode()
+    row = _measure(server.port, [body], clients=2)
+    assert row["clients"] == 2 and row["requests"] == 2 * REQUESTS_PER_CLIENT
+    assert 0 < row["p50_ms"] <= row["p95_ms"] and row["queries_per_s"] > 0
+
+
+def test_a_restarted_server_answers_the_same(server: ServerProcess) -> None:
     query = {"scene": "demo", "query": "the mug Zoro likes, right of the espresso machine"}
     before = httpx.post(f"{server.url}/ground", json=query).json()
     log = server.stop()
@@ -178,7 +187,7 @@ def test_a_restarted_server_answers_the_same(server: Server) -> None:
 def test_token_and_time_limit() -> None:
     """A token guards every route but /health (and never reaches the log); a slow query gets 504."""
     secret = "s3cret-token-for-the-test"
-    guarded = Server(["demo", "--query-seconds", "0.000001"], free_port(), server_env(OVSG_TOKEN=secret)).start()
+    guarded = ServerProcess(["demo", "--query-seconds", "0.000001"], extra_env={"OVSG_TOKEN": secret}).start()
     try:
         query = {"scene": "demo", "query": "the cup"}
         assert httpx.post(f"{guarded.url}/ground", json=query).status_code == 401
