@@ -34,7 +34,7 @@ EVAL_COMMANDS: dict[str, str] = {
     "srp": "ovsg.evaluation.srp_eval",
 }
 #: Other commands that live in their own modules, built the same way (``add_arguments``, ``run``).
-COMMANDS: dict[str, str] = {"serve": "ovsg.serve.command"}
+COMMANDS: dict[str, str] = {"serve": "ovsg.serve.command", "view": "ovsg.view.command"}
 
 
 def _add_scene_args(p: argparse.ArgumentParser) -> None:
@@ -207,15 +207,7 @@ def _ground_batch(args: argparse.Namespace) -> int:
     from ovsg.batch import ground_batch, read_queries, write_batch
     from ovsg.session import GroundOptions, Session
 
-    options = GroundOptions(
-        method=args.method,
-        top_k=args.top_k,
-        parser=args.parser,
-        spatial_scorer=args.spatial_scorer,
-        frame=args.frame,
-        dsl=True if args.dsl else None,
-        ablate=tuple(args.ablate),
-    )
+    options = GroundOptions.from_args(args)
     options.config()  # a bad flag fails before the file or any encoder is read
     queries = read_queries(args.queries)
     session = Session(data_root=args.data_root)

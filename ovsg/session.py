@@ -8,6 +8,7 @@ guessing which library tolerates threads).
 
 from __future__ import annotations
 
+import argparse
 import re
 import threading
 from dataclasses import dataclass, field
@@ -45,6 +46,19 @@ class GroundOptions:
     #: True reads the query as DSL, False as English, None by whether it has a ``target @`` line.
     dsl: bool | None = None
     ablate: tuple[str, ...] = ()
+
+    @classmethod
+    def from_args(cls, args: argparse.Namespace) -> GroundOptions:
+        """From the flags of ``ovsg ground`` (those a command lacks keep their defaults)."""
+        return cls(
+            method=getattr(args, "method", cls.method),
+            top_k=getattr(args, "top_k", cls.top_k),
+            parser=getattr(args, "parser", cls.parser),
+            spatial_scorer=getattr(args, "spatial_scorer", cls.spatial_scorer),
+            frame=getattr(args, "frame", cls.frame),
+            dsl=True if getattr(args, "dsl", False) else None,
+            ablate=tuple(getattr(args, "ablate", ())),
+        )
 
     def config(self) -> GroundingConfig:
         return GroundingConfig(

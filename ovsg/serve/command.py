@@ -50,12 +50,13 @@ def run(args: argparse.Namespace) -> int:
         raise ValueError("ovsg serve needs the 'serve' extra: pip install 'ovsg[serve]'") from None
     from ovsg.serve.app import create_app
     from ovsg.session import Session
+    from ovsg.view.page import server_page
 
     session = Session(data_root=args.data_root)
     for source in args.scenes:
         session.load(source)
     session.warm()
-    app = create_app(session, token, ServerLimits(args.query_seconds, args.upload_bytes))
+    app = create_app(session, token, ServerLimits(args.query_seconds, args.upload_bytes), page=server_page)
     names = ", ".join(session.scenes) or "none yet (POST /scenes)"
     print(f"ovsg: serving scenes {names} at http://{args.host}:{args.port} (API docs at /docs)", file=sys.stderr)
     uvicorn.run(app, host=args.host, port=args.port, log_level="warning", access_log=False)

@@ -174,6 +174,18 @@ def test_bench_measures_every_request(server: ServerProcess) -> None:
     assert 0 < row["p50_ms"] <= row["p95_ms"] and row["queries_per_s"] > 0
 
 
+def test_the_viewer_page_and_its_figures(server: ServerProcess) -> None:
+    page = httpx.get(f"{server.url}/")
+    assert page.status_code == 200 and '<form id="ask"' in page.text and "<option>demo</option>" in page.text
+    script = httpx.get(f"{server.url}/plotly.min.js")
+    assert script.status_code == 200 and "plotly" in script.text[:2000].lower()
+    query = {"scene": "demo", "query": "the cup closest to the sofa", "top_k": 2}
+    view = httpx.post(f"{server.url}/view", json={**query, "selected": 1}).json()
+    assert view["answer"] == httpx.post(f"{server.url}/ground", json=query).json()
+    explains = [t["meta"]["explains"] for t in view["figure"]["data"] if "explains" in t.get("meta", {})]
+    assert set(explains) == {0, 1}
+
+
 def test_a_restarted_server_answers_the_same(server: ServerProcess) -> None:
     query = {"scene": "demo", "query": "the mug Zoro likes, right of the espresso machine"}
     before = httpx.post(f"{server.url}/ground", json=query).json()
