@@ -85,17 +85,17 @@ class LoadedScene:
 
 @dataclass(frozen=True)
 class Answer:
-    """One grounded query: what was parsed, the star that was grounded, the ranked results."""
+    """One grounded query: what was parsed, the query graph that was grounded, the ranked results."""
 
     text: str
     parsed: ParsedQuery
-    star: QueryGraph
+    graph: QueryGraph
     options: GroundOptions
     results: list[GroundingResult]
 
     def document(self) -> dict[str, Any]:
         """Exactly what ``ovsg ground --json`` prints."""
-        return ground_document(self.text, self.star, self.parsed.unread, self.options.method, self.results)
+        return ground_document(self.text, self.graph, self.parsed.unread, self.options.method, self.results)
 
 
 @dataclass
@@ -158,9 +158,8 @@ class Session:
         with self.lock:
             loaded = self.scene(scene)
             parsed = parse_query_with_report(text, options.parser, loaded.vocabulary, dsl=options.dsl)
-            star = parsed.graph.star()
-            results = Grounder(loaded.graph, config, self.spatial_scorer(config.spatial_scorer)).ground(star)
-        return Answer(text, parsed, star, options, results)
+            results = Grounder(loaded.graph, config, self.spatial_scorer(config.spatial_scorer)).ground(parsed.graph)
+        return Answer(text, parsed, parsed.graph, options, results)
 
     def ground(self, scene: str, text: str, options: GroundOptions) -> dict[str, Any]:
         """The JSON of ``ovsg ground SCENE TEXT --json`` with these options."""

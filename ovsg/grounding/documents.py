@@ -18,7 +18,7 @@ from ovsg.query.graph import QueryGraph
 def ground_document(
     text: str, graph: QueryGraph, unread: Sequence[str], method: str, results: Sequence[GroundingResult]
 ) -> dict[str, Any]:
-    """``{"query", "graph", "unread", "method", "results"}``; ``graph`` is the star that was grounded."""
+    """``{"query", "graph", "unread", "method", "results"}``; ``graph`` is the query graph that was grounded."""
     return {
         "query": text,
         "graph": format_dsl(graph),
