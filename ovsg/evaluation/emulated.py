@@ -268,7 +268,7 @@ def answers(
     if query is None:
         return {m: {"top": [], "iou_bb": [], "error": "not parsed"} for m in grounders}
     try:
-        table = next(iter(grounders.values())).match_table(query.star())
+        table = next(iter(grounders.values())).match_table(query)
     except ValueError as err:
         return {m: {"top": [], "iou_bb": [], "error": str(err)} for m in grounders}
     return {m: _answer(grounder, table, target, kind) for m, grounder in grounders.items()}
@@ -368,13 +368,19 @@ def outcomes_of(records: Sequence[dict[str, Any]], method: str, variant: str) ->
     return out
 
 
+def kinds_of(records: Sequence[dict[str, Any]]) -> list[str]:
+    """The query kinds the records hold, in ``QUERY_KINDS`` order."""
+    present = {r["kind"] for r in records}
+    return [k for k in QUERY_KINDS if k in present]
+
+
 def summarize_records(records: Sequence[dict[str, Any]], settings: Settings) -> dict[str, Any]:
     """The report: per variant, per method and query kind, the metrics of ``ovsg.benchmarks.metrics``."""
     variants: dict[str, Any] = {}
     for variant in settings.variants:
         rows = [r for r in records if r["variant"] == variant]
         queries = {}
-        for kind in QUERY_KINDS:
+        for kind in kinds_of(rows):
             of_kind = [r for r in rows if r["kind"] == kind]
             n = len(of_kind)
             queries[kind] = {
@@ -386,7 +392,7 @@ def summarize_records(records: Sequence[dict[str, Any]], settings: Settings) -> 
         methods = {}
         for m in settings.methods:
             summary = summarize(outcomes_of(rows, m, variant))
-            methods[m] = {"label": method_label(m), **{k: summary.get(k) for k in QUERY_KINDS}}
+            methods[m] = {"label": method_label(m), **{k: summary.get(k) for k in queries}}
         variants[variant] = {"queries": queries, "methods": methods}
     return {
         "benchmark": "emulated",
@@ -404,21 +410,29 @@ def graph_signature(graph: QueryGraph) -> tuple[Any, ...]:
     """What a query graph says, up to wording: names (singular, lower case), types, relation meanings.
 
     Spatial phrases are compared by the base relations they assert (``base_relations_of``), so
-    "to the left of" and "left of" agree; names up to number (``concept``: "kitchen cabinets"
-    and "kitchen cabinet" agree).
+    "to the left of" and "left of" agree, superlatives by what they compare ("largest" and
+    "biggest" agree); names up to number (``concept``: "kitchen cabinets" and "kitchen cabinet"
+    agree) with their attributes; negation and rank count.
     """
     from ovsg.spatial.keywords import base_relations_of
+    from ovsg.spatial.superlatives import read_superlative
 
-    def name(node: Any) -> tuple[str, str]:
-        return (concept(node.name), node.type)
+    def name(node: Any) -> tuple[str, str, tuple[str, ...]]:
+        return (concept(node.name), node.type, node.attributes)
 
     edges = []
     for e in graph.edges:
-        meaning: tuple[str, ...] = (e.phrase.lower(),)
+        meaning: tuple[Any, ...] = (e.phrase.lower(),)
         if e.type == "spatial":
             try:
                 meaning = base_relations_of(e.phrase)
             except ValueError:
                 pass
-        edges.append((name(e.subject), e.type, meaning, tuple(name(n) for n in e.objects)))
+        elif e.type == "superlative":
+            try:
+                sup = read_superlative(e.phrase)
+                meaning = (sup.measure, sup.maximise)
+            except ValueError:
+                pass
+        edges.append((name(e.subject), e.type, meaning, e.negated, e.rank, tuple(name(n) for n in e.objects)))
     return (name(graph.target), tuple(sorted(edges)))

@@ -14,8 +14,6 @@ from typing import Any
 
 import numpy as np
 
-from ovsg.benchmarks.emulated import QUERY_KINDS
-
 log = logging.getLogger(__name__)
 
 #: Table labels of the paper's methods; other registered scorers appear under their own name.
@@ -58,7 +56,7 @@ def format_markdown(report: dict[str, Any]) -> str:
     ]
     for variant, body in report["variants"].items():
         title = "Standard wording" if variant == "standard" else "Vocabulary study (object synonyms, held-out wording)"
-        lines += [f"## {title}", "", *_variant_table(report, body), ""]
+        lines += [f"## {title}", "", *_kinds_table(body), "", *_variant_table(report, body), ""]
         q = body["queries"]
         lines.append(
             "Queries: "
@@ -66,7 +64,7 @@ def format_markdown(report: dict[str, Any]) -> str:
                 f"{kind} {q[kind]['n']} ({_cell(q[kind]['unique_pct'])}% uniquely identified by the rules, "
                 f"parse agrees with the generated graph {_cell(q[kind]['parse_agrees_pct'])}%, "
                 f"{q[kind]['not_parsed']} not parsed)"
-                for kind in QUERY_KINDS
+                for kind in q
             )
             + "."
         )
@@ -89,11 +87,21 @@ def format_markdown(report: dict[str, Any]) -> str:
     return "\n".join(lines)
 
 
+def _kinds_table(body: dict[str, Any]) -> list[str]:
+    """Top-1 success @0.5 of every method on every query kind: the headline, one line per method."""
+    kinds = list(body["queries"])
+    lines = ["| top-1 @0.5, % | " + " | ".join(f"{k} (n={body['queries'][k]['n']})" for k in kinds) + " |"]
+    lines.append("|---|" + "---:|" * len(kinds))
+    for row in body["methods"].values():
+        lines.append("| " + " | ".join([row["label"], *(_cell(_top1_at_half(row.get(k))) for k in kinds)]) + " |")
+    return lines
+
+
 def _variant_table(report: dict[str, Any], body: dict[str, Any]) -> list[str]:
     """One table per query kind: rows methods, columns top-k success at each threshold, mIoU, failed."""
     ks, ts = report["top_k"], report["thresholds"]
     lines: list[str] = []
-    for kind in QUERY_KINDS:
+    for kind in body["queries"]:
         n = body["queries"][kind]["n"]
         head = [f"{kind} (n={n})"] + [f"top-{k} @{t:g}" for k in ks for t in ts] + ["mIoU", "failed"]
         lines += ["| " + " | ".join(head) + " |", "|---|" + "---:|" * (len(head) - 1)]
@@ -115,11 +123,12 @@ def _top1_at_half(summary: dict[str, Any] | None) -> float | None:
 
 def _delta_table(report: dict[str, Any]) -> list[str]:
     std, study = report["variants"]["standard"]["methods"], report["variants"]["study"]["methods"]
-    lines = ["| method | object-only standard | object-only study | change | whole standard | whole study | change |"]
-    lines.append("|---|---:|---:|---:|---:|---:|---:|")
+    kinds = list(report["variants"]["standard"]["queries"])
+    lines = ["| method | " + " | ".join(f"{k} standard | {k} study | change" for k in kinds) + " |"]
+    lines.append("|---|" + "---:|" * (3 * len(kinds)))
     for m, row in std.items():
         cells = [row["label"]]
-        for kind in QUERY_KINDS:
+        for kind in kinds:
             a, b = _top1_at_half(row.get(kind)), _top1_at_half(study[m].get(kind))
             cells += [_cell(a), _cell(b), _cell(None if a is None or b is None else b - a)]
         lines.append("| " + " | ".join(cells) + " |")
@@ -138,20 +147,21 @@ def plot(report: dict[str, Any], path: Path, variant: str | None = None) -> bool
         return False
     variant = variant or list(report["variants"])[-1]
     methods = report["variants"][variant]["methods"]
+    kinds = list(report["variants"][variant]["queries"])
     ks, ts = report["top_k"], report["thresholds"]
-    fig, axes = plt.subplots(len(ks), len(QUERY_KINDS), figsize=(11, 3.6 * len(ks)), sharey=True, squeeze=False)
+    fig, axes = plt.subplots(len(ks), len(kinds), figsize=(5.5 * len(kinds), 3.6 * len(ks)), sharey=True, squeeze=False)
     width = 0.8 / max(1, len(methods))
     colours = plt.get_cmap("tab10")
     x = np.arange(len(ts))
     for row, k in enumerate(ks):
-        for col, kind in enumerate(QUERY_KINDS):
+        for col, kind in enumerate(kinds):
             ax = axes[row][col]
             for i, (m, entry) in enumerate(methods.items()):
                 s = entry.get(kind)
                 values = [s["bb"]["success"][f"top-{k}"][f"{t:g}"] if s else 0.0 for t in ts]
                 pos = x - 0.4 + width * (i + 0.5)
                 ax.bar(pos, values, width, label=entry["label"], color=colours(i))
-                paper = PAPER_TOP1_BB[kind].get(m)
+                paper = PAPER_TOP1_BB.get(kind, {}).get(m)
                 if k == 1 and paper is not None and 0.5 in ts:
                     j = ts.index(0.5)
                     ax.plot(pos[j], paper, marker="*", color="black", markersize=9, zorder=3)

@@ -9,10 +9,15 @@ from ovsg.benchmarks.emulated.vocabulary import AGENT_NAMES
 
 GENERATOR = "ovsg.benchmarks.emulated"
 #: Bumped whenever the same config would generate different queries.
-GENERATOR_VERSION = 1
+#: v2: the kinds of what people add (chain, negation, size); v1's kinds are drawn as before.
+GENERATOR_VERSION = 2
 
-QueryKind = Literal["object-only", "whole"]
-QUERY_KINDS: tuple[QueryKind, ...] = ("object-only", "whole")
+QueryKind = Literal["object-only", "whole", "chain", "negation", "size"]
+#: The paper's kinds, one query of each per target ...
+PAPER_KINDS: tuple[QueryKind, ...] = ("object-only", "whole")
+#: ... and what people add (``added``): each target that has such facts gives one query of each.
+ADDED_KINDS: tuple[QueryKind, ...] = ("chain", "negation", "size")
+QUERY_KINDS: tuple[QueryKind, ...] = (*PAPER_KINDS, *ADDED_KINDS)
 
 
 @dataclass(frozen=True)
@@ -33,8 +38,10 @@ class EmulatedConfig:
     agents_per_building: int = 4
     #: Each agent gets between min and max (inclusive) abstract relations.
     relations_per_agent: tuple[int, int] = (2, 4)
-    #: Targets per building; each gives one query of each kind.
+    #: Targets per building; each gives one query of each paper kind (and at most this many of each added kind).
     queries_per_building: int = 20
+    #: Query kinds to generate (a kind left out draws nothing, so the others are unchanged).
+    kinds: tuple[QueryKind, ...] = QUERY_KINDS
     #: Share of targets drawn among objects that an agent relates to (when the building has enough).
     agent_target_share: float = 0.5
     #: Chance that a whole query whose target has an agent relation also names the room.
@@ -73,5 +80,10 @@ class EmulatedConfig:
                 raise ValueError(f"EmulatedConfig.{name} must be in [0, 1], got {getattr(self, name)}")
         if self.max_anchor_gap <= 0 or self.room_gap < 0:
             raise ValueError("EmulatedConfig.max_anchor_gap must be > 0 and room_gap >= 0")
+        unknown = [k for k in self.kinds if k not in QUERY_KINDS]
+        if unknown or not self.kinds:
+            raise ValueError(f"EmulatedConfig.kinds must be some of {', '.join(QUERY_KINDS)}, got {self.kinds!r}")
+        if not isinstance(self.kinds, tuple):
+            object.__setattr__(self, "kinds", tuple(self.kinds))
         if self.scenes is not None and not isinstance(self.scenes, tuple):
             object.__setattr__(self, "scenes", tuple(self.scenes))

@@ -11,7 +11,7 @@ is evaluated (SRP, grounding engine) takes part.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Literal
 
 import numpy as np
@@ -19,7 +19,7 @@ import numpy as np
 from ovsg.benchmarks.emulated.building import EmulatedBuilding
 from ovsg.benchmarks.emulated.config import EmulatedConfig
 from ovsg.benchmarks.emulated.nouns import concept
-from ovsg.benchmarks.emulated.vocabulary import FACT_RELATIONS, NON_REFERABLE, SUPPORTS
+from ovsg.benchmarks.emulated.vocabulary import FACT_RELATIONS, NON_REFERABLE, SIZE_WORDS, SUPPORTS
 from ovsg.graph.box import box_gap
 from ovsg.graph.scene_graph import Node, Relation
 from ovsg.spatial.rules import DIRECTIONAL, holds, lateral_margin, margin
@@ -35,13 +35,26 @@ class Fact:
     ``kind`` "spatial": the base ``relations`` hold between ``subject`` and ``object`` (node
     keys) by the geometric rules (``relations == SUPPORTS``: ``subject`` is the target and the
     anchor ``object`` rests on it); "region": ``subject`` is in the region ``object``;
-    "abstract": ``subject`` (an agent) has the stated predicate ``relations[0]`` to ``object``.
+    "abstract": ``subject`` (an agent) has the stated predicate ``relations[0]`` to ``object``;
+    "size": ``subject`` is the largest / smallest / tallest of its label by a clear margin
+    (``relations[0]``, a key of ``SIZE_RULES``; ``object`` is empty).
+
+    A ``negated`` spatial fact holds when the relation holds for no object of ``object``'s label
+    ("the chair that is not next to a bin"); ``object`` is one such object, the one a distractor
+    stands in that relation to. A spatial fact whose ``subject`` is not the target describes an
+    anchor (a query tree: "the cup on the table that is next to the sofa").
     """
 
-    kind: Literal["spatial", "region", "abstract"]
+    kind: Literal["spatial", "region", "abstract", "size"]
     subject: str
     relations: tuple[str, ...]
     object: str
+    negated: bool = False
+
+    @property
+    def about(self) -> str:
+        """Key of the entity the fact describes: the subject, or the object an agent relates to."""
+        return self.object if self.kind == "abstract" else self.subject
 
 
 class BuildingFacts:
@@ -66,14 +79,20 @@ class BuildingFacts:
         """Whether a spatial fact holds for each (subject, anchor) pair. Shapes: (M, 6), (M, 6) -> (M,)."""
         return spatial_fact_holds(relations, subject, anchor, self.config.max_anchor_gap)
 
-    def satisfied(self, fact: Fact, candidates: Sequence[Node]) -> set[str]:
+    def satisfied(self, fact: Fact, candidates: Sequence[Node], anchors: set[str] | None = None) -> set[str]:
         """Keys of the ``candidates`` that, put in the target's place, satisfy the fact.
 
         The other end is any entity of the same name: any object of the anchor's label (other
-        than the candidate), any region of the room's name, or the same agent and predicate.
+        than the candidate; only those in ``anchors`` when given: an anchor picked out by its own
+        facts), any region of the room's name, or the same agent and predicate. A negated fact
+        is satisfied by the candidates that do not satisfy it un-negated.
         """
         if not candidates:
             return set()
+        if fact.negated:
+            return {c.key for c in candidates} - self.satisfied(replace(fact, negated=False), candidates, anchors)
+        if fact.kind == "size":
+            return {c.key for c in candidates if self.size_rule_holds(fact.relations[0], c)}
         if fact.kind == "abstract":
             return {c.key for c in candidates if (fact.subject, fact.relations[0], c.key) in self.stated}
         if fact.kind == "region":
@@ -82,19 +101,49 @@ class BuildingFacts:
             boxes = np.stack([c.box for c in candidates])  # (C, 6)
             inside = margin("in", np.repeat(boxes, len(rooms), 0), np.tile(rooms, (len(boxes), 1))) > 0
             return {c.key for c, ok in zip(candidates, inside.reshape(len(boxes), -1).any(1)) if ok}
-        anchors = np.flatnonzero(self.labels == self.key_to[fact.object].text)  # (A,)
+        anchor_idx = np.flatnonzero(self.labels == self.key_to[fact.object].text)  # (A,)
+        if anchors is not None:
+            anchor_idx = np.array([a for a in anchor_idx if self.objects[a].key in anchors], dtype=int)
+        if len(anchor_idx) == 0:
+            return set()
         cand = np.array([self.position[c.key] for c in candidates])  # (C,)
-        ci, ai = np.repeat(cand, len(anchors)), np.tile(anchors, len(cand))
+        ci, ai = np.repeat(cand, len(anchor_idx)), np.tile(anchor_idx, len(cand))
         ok = self.spatial_holds(fact.relations, self.boxes[ci], self.boxes[ai]) & (ci != ai)
-        hit = ok.reshape(len(cand), len(anchors)).any(1)
+        hit = ok.reshape(len(cand), len(anchor_idx)).any(1)
         return {c.key for c, h in zip(candidates, hit) if h}
 
     def satisfying_all(self, facts: Sequence[Fact], candidates: Sequence[Node]) -> set[str]:
-        """Keys of the ``candidates`` that satisfy every one of ``facts`` (none left: the facts are unique)."""
+        """Keys of the ``candidates`` that satisfy every one of ``facts`` (none left: the facts are unique).
+
+        ``facts[0]`` is about the target. A fact about an anchor (a query tree) narrows the
+        objects of the anchor's label that the fact naming it may be satisfied with: "on the
+        table that is next to the sofa" holds on tables next to a sofa only.
+        """
+        if not facts:
+            return {c.key for c in candidates}
+        return self._satisfying(facts, candidates, facts[0].about)
+
+    def _satisfying(self, facts: Sequence[Fact], candidates: Sequence[Node], about: str) -> set[str]:
         left = {c.key for c in candidates}
         for f in facts:
-            left &= self.satisfied(f, candidates)
+            if f.about != about:
+                continue
+            anchors = None
+            if f.kind == "spatial" and any(g.about == f.object for g in facts):
+                label = self.key_to[f.object].text
+                anchors = self._satisfying(facts, [o for o in self.objects if o.text == label], f.object)
+            left &= self.satisfied(f, candidates, anchors)
         return left
+
+    def same_label(self, node: Node) -> list[Node]:
+        """The referable objects with ``node``'s label, ``node`` included."""
+        return [o for o in self.objects if o.text == node.text]
+
+    def size_rule_holds(self, rule: str, node: Node) -> bool:
+        """Whether ``node`` is, by the rule ``rule`` (``SIZE_RULES``), clearly the largest / smallest /
+        tallest of the objects with its label (false when it has no other)."""
+        others = [o for o in self.same_label(node) if o.key != node.key]
+        return bool(others) and size_rule_holds(rule, node.box, np.stack([o.box for o in others]))
 
     def candidate_facts(self, target: Node) -> list[Fact]:
         """Spatial facts that hold between the target and its nearest objects of other labels."""
@@ -147,6 +196,32 @@ def spatial_fact_holds(
             ok &= np.all(subject[:, :3] >= anchor[:, :3] - IN_TOLERANCE, axis=1)
             ok &= np.all(subject[:, 3:] <= anchor[:, 3:] + IN_TOLERANCE, axis=1)
     return ok & (box_gap(subject, anchor) <= max_gap)
+
+
+#: Size rules: what is compared and by how much the target must win (a ratio, and metres for heights).
+#: "largest": volume >= SIZE_RATIO x every other's; "smallest": <= every other's / SIZE_RATIO;
+#: "tallest": z extent >= HEIGHT_RATIO x and HEIGHT_MARGIN m more than every other's.
+SIZE_RULES = ("largest", "smallest", "tallest")
+SIZE_RATIO = 1.5
+HEIGHT_RATIO = 1.25
+HEIGHT_MARGIN = 0.15
+
+
+def size_rule_holds(rule: str, box: np.ndarray, others: np.ndarray) -> bool:
+    """The generator's reading of a size fact: ``box`` (6,) clearly wins ``rule`` against ``others`` (K, 6)."""
+    extent, other_extent = box[3:] - box[:3], others[:, 3:] - others[:, :3]
+    if rule == "largest":
+        return bool(np.prod(extent) >= SIZE_RATIO * np.prod(other_extent, axis=1).max())
+    if rule == "smallest":
+        return bool(SIZE_RATIO * np.prod(extent) <= np.prod(other_extent, axis=1).min())
+    if rule == "tallest":
+        tallest = other_extent[:, 2].max()
+        return bool(extent[2] >= HEIGHT_RATIO * tallest and extent[2] >= tallest + HEIGHT_MARGIN)
+    raise ValueError(f"unknown size rule {rule!r}; choose one of: {', '.join(SIZE_RULES)}")
+
+
+if set(SIZE_WORDS) != set(SIZE_RULES):
+    raise ValueError(f"emulated_words.json: size_words must word exactly the size rules {SIZE_RULES}")
 
 
 def choose_spatial_facts(

@@ -16,9 +16,12 @@ from ovsg.benchmarks.emulated.nouns import article, is_plural
 from ovsg.benchmarks.emulated.vocabulary import (
     AGENT_FORMS,
     COMMANDS,
+    NEGATED_SUPPORT_FORMS,
+    NEGATION_FORMS,
     PREDICATES,
     REGION_PHRASES,
     REGION_SENTENCES,
+    SIZE_WORDS,
     SUPPORT_FORMS,
     SUPPORTS,
     Wording,
@@ -41,6 +44,7 @@ class _Clauses:
     region_sentence: bool = False  # said as "It is in the kitchen." after the query
     mods: list[str] = field(default_factory=list)  # spatial relations, in fact order
     edges: list[QueryEdge] = field(default_factory=list)
+    said: dict[str, int] = field(default_factory=dict)  # anchor key -> the mod that names it (for its own facts)
 
 
 def render(
@@ -63,14 +67,21 @@ def render(
     names = _names(target, facts, nodes, rng, synonyms)
     t_node = QueryNode(names[target.text])
     clauses = _Clauses()
+    spoken = t_node.name
     for f in facts:
         if f.kind == "abstract":
             _agent(clauses, f, t_node, nodes, rng)
         elif f.kind == "region":
             _region(clauses, f, t_node, nodes, rng)
+        elif f.kind == "size":
+            t_node, spoken = _size(clauses, f, t_node, rng)
+        elif f.about != target.key:
+            _anchor_fact(clauses, f, QueryNode(names[nodes[f.subject].text]), names[nodes[f.object].text], rng, phrases)
+        elif f.negated:
+            _negated(clauses, f, t_node, names[nodes[f.object].text], rng, phrases)
         else:
             _spatial(clauses, f, t_node, names[nodes[f.object].text], rng, phrases)
-    return _sentence(clauses, t_node.name, rng), QueryGraph(t_node, tuple(clauses.edges))
+    return _sentence(clauses, spoken, rng), QueryGraph(t_node, tuple(clauses.edges))
 
 
 def _names(
@@ -120,8 +131,50 @@ def _spatial(
     phrase = _pick(rng, phrases[f.relations])
     verb = "are" if is_plural(t_node.name) else "is"
     lead = _pick(rng, ("", "", "", f"that {verb} ", f"which {verb} "))
+    clauses.said[f.object] = len(clauses.mods)
     clauses.mods.append(f"{lead}{phrase} the {a_name}")
     clauses.edges.append(QueryEdge(t_node, phrase, QueryNode(a_name)))
+
+
+def _anchor_fact(
+    clauses: _Clauses, f: Fact, a_node: QueryNode, b_name: str, rng: np.random.Generator, phrases: Wording
+) -> None:
+    """An anchor's own fact, as a relative clause right after the anchor: "on the table that is next to the sofa"."""
+    phrase = _pick(rng, phrases[f.relations])
+    verb = "are" if is_plural(a_node.name) else "is"
+    lead = _pick(rng, (f"that {verb} ", f"which {verb} "))
+    clauses.mods[clauses.said[f.subject]] += f" {lead}{phrase} the {b_name}"
+    clauses.edges.append(QueryEdge(a_node, phrase, QueryNode(b_name)))
+
+
+def _negated(
+    clauses: _Clauses, f: Fact, t_node: QueryNode, a_name: str, rng: np.random.Generator, phrases: Wording
+) -> None:
+    """ "that is not next to a bin", "without a bag on it": a negated edge with the phrase as positive."""
+    plural = is_plural(t_node.name)
+    a = f"{'any' if is_plural(a_name) else article(a_name)} {a_name}"
+    # after another relation, a relative clause would describe that relation's anchor: "not ..." alone then
+    after = bool(clauses.mods)
+    if f.relations == SUPPORTS:
+        forms = [form for form in NEGATED_SUPPORT_FORMS if not after or form.startswith("with")]
+        form = _pick(rng, forms)
+        clauses.mods.append(form.format(a=a, do="do" if plural else "does", have="have" if plural else "has"))
+        clauses.edges.append(QueryEdge(QueryNode(a_name), "on", t_node, negated=True))
+        return
+    phrase = _pick(rng, phrases[f.relations])
+    forms = [form for form in NEGATION_FORMS if not after or form.startswith("not")]
+    clauses.mods.append(_pick(rng, forms).format(be="are" if plural else "is", phrase=phrase, a=a))
+    clauses.edges.append(QueryEdge(t_node, phrase, QueryNode(a_name), negated=True))
+
+
+def _size(clauses: _Clauses, f: Fact, t_node: QueryNode, rng: np.random.Generator) -> tuple[QueryNode, str]:
+    """ "the largest chair" (a superlative of the target) or "the large chair" (an attribute of it):
+    the target node and the words said for it."""
+    form, word = SIZE_WORDS[f.relations[0]][int(rng.integers(len(SIZE_WORDS[f.relations[0]])))]
+    if form == "attribute":
+        return QueryNode(t_node.name, t_node.type, (word,)), f"{word} {t_node.name}"
+    clauses.edges.append(QueryEdge(t_node, word, None, "superlative"))
+    return t_node, f"{word} {t_node.name}"
 
 
 def _sentence(clauses: _Clauses, t_name: str, rng: np.random.Generator) -> str:

@@ -69,6 +69,17 @@ WALKABLE = frozenset(_TABLES.take("walkable", list[str]))
 RENDER_PHRASES = _wording("render_phrases")
 #: "anchor on target", worded from the target's side; ``{a}`` is "a lamp" / "an oven".
 SUPPORT_FORMS: tuple[str, ...] = tuple(_TABLES.take("support_forms", list[str]))
+#: A negated spatial fact, after the target; ``{be}`` is "is" / "are", ``{a}`` "a bin" (repeats weight the draw).
+NEGATION_FORMS: tuple[str, ...] = tuple(_TABLES.take("negation_forms", list[str]))
+#: "no anchor on target" ("that doesn't have a bag on it"); ``{do}``/``{have}`` agree with the target.
+NEGATED_SUPPORT_FORMS: tuple[str, ...] = tuple(_TABLES.take("negated_support_forms", list[str]))
+#: How each size rule (``facts.SIZE_RULES``) is said: (form, word), a superlative or an attribute of the target.
+SIZE_WORDS: dict[str, tuple[tuple[Literal["superlative", "attribute"], str], ...]] = {
+    rule: tuple((form, word) for form, word in words)
+    for rule, words in _TABLES.take(
+        "size_words", dict[str, list[tuple[Literal["superlative", "attribute"], str]]]
+    ).items()
+}
 #: The region fact "target in room" (repeats weight the draw).
 REGION_PHRASES: tuple[str, ...] = tuple(_TABLES.take("region_phrases", list[str]))
 #: Ways of saying an agent relation, per base verb: (form, template); a "prefix" form replaces the article.
