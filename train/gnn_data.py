@@ -42,6 +42,9 @@ class GNNDataConfig:
     spatial_scorer: str = "srp"
     #: None: $OVSG_DATA_ROOT or ../shared/data
     data_root: str | None = None
+    #: Emulated query kinds trained on (``ovsg.benchmarks.emulated.QUERY_KINDS``); the paper's two by
+    #: default, the queries the committed gnn_base was trained on.
+    kinds: tuple[str, ...] = ("object-only", "whole")
 
 
 def _tables(config: GNNDataConfig, buildings: int, seed: int, workers_log: str) -> tuple[list[dict[str, Any]], dict]:
@@ -58,7 +61,13 @@ def _tables(config: GNNDataConfig, buildings: int, seed: int, workers_log: str) 
         logging.getLogger(name).setLevel(logging.ERROR)
     import ovsg.parsing.offline  # noqa: F401  (registers the offline parser)
 
-    em = EmulatedConfig(seed=seed, split="train", buildings=buildings, queries_per_building=config.queries_per_building)
+    em = EmulatedConfig(
+        seed=seed,
+        split="train",
+        buildings=buildings,
+        queries_per_building=config.queries_per_building,
+        kinds=tuple(config.kinds),  # type: ignore[arg-type]
+    )
     data = generate(em, np.random.default_rng(em.seed), ScanNetScenes(config.data_root))
     encoders = EncoderSet.from_config()
     spatial = SPATIAL_SCORERS.get(config.spatial_scorer)()
@@ -182,6 +191,7 @@ class GNNDataModule(L.LightningDataModule):
         parser: str = "offline",
         spatial_scorer: str = "srp",
         data_root: str | None = None,
+        kinds: tuple[str, ...] | list[str] = ("object-only", "whole"),
         cache_dir: str | None = None,
         batch_size: int = 64,
         seed: int = 0,
@@ -195,6 +205,7 @@ class GNNDataModule(L.LightningDataModule):
             parser=parser,
             spatial_scorer=spatial_scorer,
             data_root=data_root,
+            kinds=tuple(kinds),
         )
         self.cache_dir = cache_dir
         self.batch_size = batch_size

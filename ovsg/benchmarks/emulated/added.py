@@ -62,15 +62,20 @@ def choose_chain(
 ) -> list[Fact]:
     """[target fact, anchor fact] of a query tree that tells the target apart where the star does not; [] if none."""
     options = []
+    picking: dict[str, list[Fact]] = {}  # anchor key -> its facts that no other object of its label satisfies
     for first in facts.candidate_facts(target):
         anchor = facts.key_to[first.object]
         same = facts.same_label(anchor)
         if first.relations == SUPPORTS or len(same) < 2 or not facts.satisfied(first, distractors):
             continue
-        for second in facts.candidate_facts(anchor):
-            if second.relations == SUPPORTS or concept(facts.key_to[second.object].text) == concept(target.text):
-                continue
-            if facts.satisfied(second, same) != {anchor.key}:
+        if anchor.key not in picking:
+            picking[anchor.key] = [
+                f
+                for f in facts.candidate_facts(anchor)
+                if f.relations != SUPPORTS and facts.satisfied(f, same) == {anchor.key}
+            ]
+        for second in picking[anchor.key]:
+            if concept(facts.key_to[second.object].text) == concept(target.text):
                 continue
             if not facts.satisfying_all([first, second], distractors):
                 options.append([first, second])

@@ -24,6 +24,8 @@ from ovsg.graph.box import box_gap
 from ovsg.graph.scene_graph import Node, Relation
 from ovsg.spatial.rules import DIRECTIONAL, holds, lateral_margin, margin
 
+#: Every relation set a spatial fact may assert.
+ASSERTABLE: tuple[tuple[str, ...], ...] = (*FACT_RELATIONS, SUPPORTS)
 #: Slack (m) by which an object "in" another may stick out of its box.
 IN_TOLERANCE = 0.05
 
@@ -74,6 +76,15 @@ class BuildingFacts:
         self.of_object: dict[str, list[Relation]] = {}
         for r in building.spec.relations:
             self.of_object.setdefault(r.object, []).append(r)
+        # every fact relation set between every ordered pair of objects, once: (R, O, O), [r, subject, anchor]
+        n = len(self.objects)
+        si, ai = np.repeat(np.arange(n), n), np.tile(np.arange(n), n)
+        self.pair_holds = np.stack(
+            [self.spatial_holds(rels, self.boxes[si], self.boxes[ai]).reshape(n, n) for rels in ASSERTABLE]
+        )
+        self.pair_holds[:, np.arange(n), np.arange(n)] = False
+        self._candidate_facts: dict[str, list[Fact]] = {}
+        self.of_label = {label: np.flatnonzero(self.labels == label) for label in set(self.labels)}
 
     def spatial_holds(self, relations: tuple[str, ...], subject: np.ndarray, anchor: np.ndarray) -> np.ndarray:
         """Whether a spatial fact holds for each (subject, anchor) pair. Shapes: (M, 6), (M, 6) -> (M,)."""
@@ -101,15 +112,14 @@ class BuildingFacts:
             boxes = np.stack([c.box for c in candidates])  # (C, 6)
             inside = margin("in", np.repeat(boxes, len(rooms), 0), np.tile(rooms, (len(boxes), 1))) > 0
             return {c.key for c, ok in zip(candidates, inside.reshape(len(boxes), -1).any(1)) if ok}
-        anchor_idx = np.flatnonzero(self.labels == self.key_to[fact.object].text)  # (A,)
-        if anchors is not None:
-            anchor_idx = np.array([a for a in anchor_idx if self.objects[a].key in anchors], dtype=int)
+        if anchors is None:
+            anchor_idx = self.of_label[self.key_to[fact.object].text]  # (A,)
+        else:
+            anchor_idx = np.array([self.position[a] for a in anchors], dtype=int)
         if len(anchor_idx) == 0:
             return set()
-        cand = np.array([self.position[c.key] for c in candidates])  # (C,)
-        ci, ai = np.repeat(cand, len(anchor_idx)), np.tile(anchor_idx, len(cand))
-        ok = self.spatial_holds(fact.relations, self.boxes[ci], self.boxes[ai]) & (ci != ai)
-        hit = ok.reshape(len(cand), len(anchor_idx)).any(1)
+        cand = [self.position[c.key] for c in candidates]  # (C,)
+        hit = self.pair_holds[ASSERTABLE.index(fact.relations)][cand][:, anchor_idx].any(1)  # (C,)
         return {c.key for c, h in zip(candidates, hit) if h}
 
     def satisfying_all(self, facts: Sequence[Fact], candidates: Sequence[Node]) -> set[str]:
@@ -146,21 +156,21 @@ class BuildingFacts:
         return bool(others) and size_rule_holds(rule, node.box, np.stack([o.box for o in others]))
 
     def candidate_facts(self, target: Node) -> list[Fact]:
-        """Spatial facts that hold between the target and its nearest objects of other labels."""
-        other = np.flatnonzero(self.concepts != concept(target.text))  # not "the book behind the books"
-        if len(other) == 0:
-            return []
-        gaps = box_gap(self.boxes[other], target.box[None])
-        order = np.argsort(gaps, kind="stable")[: self.config.anchor_candidates]
-        near = other[order[gaps[order] <= self.config.max_anchor_gap]]
-        subject = np.broadcast_to(target.box, (len(near), 6))
-        found = [
-            (int(j), rels)
-            for rels in (*FACT_RELATIONS, SUPPORTS)
-            for j in near[self.spatial_holds(rels, subject, self.boxes[near])]
-        ]
-        found.sort(key=lambda jr: (int(np.flatnonzero(near == jr[0])[0]), (*FACT_RELATIONS, SUPPORTS).index(jr[1])))
-        return [Fact("spatial", target.key, rels, self.objects[j].key) for j, rels in found]
+        """Spatial facts that hold between the target and its nearest objects of other labels
+        (nearest anchor first, then in ``ASSERTABLE`` order)."""
+        if target.key not in self._candidate_facts:
+            other = np.flatnonzero(self.concepts != concept(target.text))  # not "the book behind the books"
+            gaps = box_gap(self.boxes[other], target.box[None])
+            order = np.argsort(gaps, kind="stable")[: self.config.anchor_candidates]
+            near = other[order[gaps[order] <= self.config.max_anchor_gap]]
+            t = self.position[target.key]
+            self._candidate_facts[target.key] = [
+                Fact("spatial", target.key, rels, self.objects[j].key)
+                for j in near
+                for k, rels in enumerate(ASSERTABLE)
+                if self.pair_holds[k, t, j]
+            ]
+        return self._candidate_facts[target.key]
 
     def region_of(self, target: Node) -> Node | None:
         region = self.key_to.get(target.key.split("/", 1)[0] + "/room")
