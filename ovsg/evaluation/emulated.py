@@ -2,8 +2,9 @@
 
 ``ovsg eval emulated`` generates the benchmark of ``ovsg.benchmarks.emulated`` (seeded),
 grounds every query with each method and prints the paper's table: grounding success
-(IoU_BB >= t) top-1 and top-3 at t = 0.15 / 0.25 / 0.5 / 0.75 and the mean IoU_BB, for
-object-only and whole queries, the context-free "OVIR-3D (semantic)" baseline against
+(IoU_BB >= t) top-1 and top-3 at t = 0.15 / 0.25 / 0.5 / 0.75 and the mean IoU_BB, per query
+kind (the paper's object-only and whole, and the added chain, negation and size; ``--kinds``
+picks some), with top-1 @0.5 of every method on every kind first; the context-free "OVIR-3D (semantic)" baseline against
 OVSG-J / -S / -L and every other registered graph scorer. ``table.md``, ``table.json``,
 ``table.png`` and ``queries.jsonl`` (every query with each method's top 3) go to ``--out``.
 
@@ -78,6 +79,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument("--seed", type=int, default=defaults.seed)
     parser.add_argument(
+        "--kinds",
+        nargs="+",
+        default=list(defaults.kinds),
+        choices=QUERY_KINDS,
+        help="query kinds to generate and ground (default: all; a kind left out leaves the others unchanged)",
+    )
+    parser.add_argument(
         "--methods", nargs="+", default=None, help="graph scorers (default: every registered one, the paper's first)"
     )
     parser.add_argument(
@@ -110,6 +118,7 @@ def run(args: argparse.Namespace) -> int:
         rooms_per_building=args.rooms,
         agents_per_building=args.agents,
         queries_per_building=args.queries,
+        kinds=tuple(args.kinds),
     )
     settings = Settings(
         methods=tuple(resolve_methods(args.methods)),
@@ -158,6 +167,8 @@ def command_line(args: argparse.Namespace) -> str:
     ):
         if value != default:
             parts.append(f"{flag} {value}")
+    if tuple(args.kinds) != defaults.kinds:
+        parts.append("--kinds " + " ".join(args.kinds))
     if args.methods:
         parts.append("--methods " + " ".join(args.methods))
     if args.vocabulary_study:

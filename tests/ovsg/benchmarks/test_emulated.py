@@ -11,7 +11,7 @@ from collections import Counter
 import numpy as np
 import pytest
 
-from ovsg.benchmarks.emulated import EmulatedConfig, concept, generate, manifest
+from ovsg.benchmarks.emulated import PAPER_KINDS, EmulatedConfig, concept, generate, manifest
 from ovsg.benchmarks.emulated.vocabulary import (
     FACT_RELATIONS,
     NON_REFERABLE,
@@ -31,7 +31,8 @@ DATA = default_data_root()
 needs_data = pytest.mark.skipif(
     not (DATA / "scannet" / "objects.jsonl.gz").is_file(), reason=f"ScanNet ground truth not found under {DATA}"
 )
-CONFIG = EmulatedConfig(seed=3, buildings=3, queries_per_building=8)
+#: The paper's kinds (the added ones are tested in ``test_emulated_kinds.py``).
+CONFIG = EmulatedConfig(seed=3, buildings=3, queries_per_building=8, kinds=PAPER_KINDS)
 
 
 @pytest.fixture(scope="module")
@@ -82,7 +83,9 @@ def test_same_seed_same_benchmark(scans, data):
         assert [(n.key, n.text) for n in a.spec.nodes] == [(n.key, n.text) for n in b.spec.nodes]
         assert np.array_equal(np.stack([n.box for n in a.spec.nodes]), np.stack([n.box for n in b.spec.nodes]))
         assert a.spec.relations == b.spec.relations
-    other = generate(EmulatedConfig(seed=4, buildings=3, queries_per_building=8), np.random.default_rng(4), scans)
+    other = generate(
+        EmulatedConfig(seed=4, buildings=3, queries_per_building=8, kinds=PAPER_KINDS), np.random.default_rng(4), scans
+    )
     assert [q.text for _, qs in other for q in qs] != [q.text for _, qs in data for q in qs]
 
 

@@ -32,6 +32,7 @@ def test_tiny_run_writes_the_table(tmp_path, capsys, encoders):
     body = report["variants"]["standard"]
     assert list(body["methods"]) == ["semantic", "likelihood"]
     assert body["methods"]["semantic"]["label"] == "OVIR-3D (semantic)"
+    assert list(body["queries"]) == ["object-only", "whole", "chain", "negation", "size"]  # per kind, each method
     for kind in ("object-only", "whole"):
         assert body["queries"][kind]["n"] == 6
         assert body["queries"][kind]["parse_agrees_pct"] == 100.0  # the oracle is the generated graph
@@ -54,8 +55,13 @@ def test_tiny_run_writes_the_table(tmp_path, capsys, encoders):
         assert (out / "table.png").stat().st_size > 10_000
     markdown = (out / "table.md").read_text()
     assert "OVIR-3D (semantic)" in markdown and "OVSG-L" in markdown and "58.85" in markdown
+    assert "| top-1 @0.5, % | object-only (n=6) | whole (n=6) | chain" in markdown
+    for kind in ("chain", "negation", "size"):
+        assert 0 < body["queries"][kind]["n"] <= 6 and body["queries"][kind]["unique_pct"] == 100.0
+        assert set(body["methods"]["likelihood"][kind]["bb"]["success"]) == {"top-1", "top-3"}
     records = [json.loads(line) for line in (out / "queries.jsonl").read_text().splitlines()]
-    assert len(records) == 12 and {"text", "graph", "target", "methods"} <= set(records[0])
+    assert len(records) == sum(q["n"] for q in body["queries"].values())
+    assert {"text", "graph", "target", "methods"} <= set(records[0])
     assert len(records[0]["methods"]["likelihood"]["top"]) <= 3
 
     # same seed, same table (timings aside)
@@ -75,6 +81,15 @@ def test_vocabulary_study_reports_both_wordings(tmp_path, capsys, encoders):
     report = json.loads((out / "table.json").read_text())
     assert set(report["variants"]) == {"standard", "study"}
     assert report["variants"]["study"]["queries"]["whole"]["n"] == 6
+
+
+@needs_data
+def test_kinds_flag_grounds_only_those_kinds(tmp_path, capsys, encoders):
+    out = tmp_path / "negation"
+    assert emulated.run(_args("--out", str(out), "--json", "--kinds", "negation", "--methods", "likelihood")) == 0
+    report = json.loads(capsys.readouterr().out)
+    assert list(report["variants"]["standard"]["queries"]) == ["negation"]
+    assert report["command"].endswith("--kinds negation --methods likelihood")
 
 
 def test_methods_are_checked_and_ordered():
