@@ -4,8 +4,10 @@ A spatial fact is "target <relation> anchor" with margin > 0 for a nearby anchor
 concept (boxes at most ``max_anchor_gap`` apart; a lone left/right/front/behind also within
 the anchor's lateral strip; "in" with the whole box inside; see ``spatial_fact_holds``).
 Targets are objects with same-label distractors; facts are chosen to rule the distractors
-out, and the context of a whole query (the room, an agent relation) likewise. No scorer that
-is evaluated (SRP, grounding engine) takes part.
+out, and the context of a whole query (the room, an agent relation) likewise. The added
+kinds (``added``) also state facts about an anchor, negated facts and size facts
+(``size_rule_holds``). No scorer that is evaluated (SRP, grounding engine) takes part: every
+relation set is read once per building for every pair of objects (``BuildingFacts.pair_holds``).
 """
 
 from __future__ import annotations

@@ -1,7 +1,8 @@
 """English for a target and its facts, and the query graph that says exactly that.
 
 Wording is drawn from the vocabulary's tables (``RENDER_PHRASES`` or the study's wording,
-agent forms, commands, region sentences); names from the synonyms in the vocabulary study.
+agent forms, commands, region sentences, negation forms, size words); names from the
+synonyms in the vocabulary study.
 """
 
 from __future__ import annotations
@@ -59,10 +60,13 @@ def render(
 
     Clauses are ordered so that each describes the target when read by the offline parser's
     attachment rules: an agent clause right after the noun (then a comma), the room before
-    the other relations or in a sentence of its own, several relations joined by "and" or ",".
-    Names come from ``synonyms`` where a label has any (kept when a synonym would collide with
-    another name of the query); spatial wording from ``phrases``. Draws are made in a fixed
-    order (names, then each fact, then joins, command and region sentence).
+    the other relations or in a sentence of its own, several relations joined by "and" or ",";
+    an anchor's own fact as a relative clause right after the anchor ("that is next to the
+    sofa"); a negation after another relation without "that" ("..., not next to a bin"); a
+    size as a superlative or an attribute before the name. Names come from ``synonyms`` where
+    a label has any (kept when a synonym would collide with another name of the query); spatial
+    wording from ``phrases``. Draws are made in a fixed order (names, then each fact, then
+    joins, command and region sentence).
     """
     names = _names(target, facts, nodes, rng, synonyms)
     t_node = QueryNode(names[target.text])

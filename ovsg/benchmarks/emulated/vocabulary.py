@@ -69,9 +69,11 @@ WALKABLE = frozenset(_TABLES.take("walkable", list[str]))
 RENDER_PHRASES = _wording("render_phrases")
 #: "anchor on target", worded from the target's side; ``{a}`` is "a lamp" / "an oven".
 SUPPORT_FORMS: tuple[str, ...] = tuple(_TABLES.take("support_forms", list[str]))
-#: A negated spatial fact, after the target; ``{be}`` is "is" / "are", ``{a}`` "a bin" (repeats weight the draw).
+#: A negated spatial fact, after the target; ``{be}`` is "is" / "are", ``{a}`` "a bin". After another
+#: relation only the forms starting with "not" are used (a relative clause would describe that anchor).
 NEGATION_FORMS: tuple[str, ...] = tuple(_TABLES.take("negation_forms", list[str]))
-#: "no anchor on target" ("that doesn't have a bag on it"); ``{do}``/``{have}`` agree with the target.
+#: "no anchor on target" ("that doesn't have a bag on it"); ``{do}``/``{have}`` agree with the target;
+#: after another relation only the forms starting with "with" are used.
 NEGATED_SUPPORT_FORMS: tuple[str, ...] = tuple(_TABLES.take("negated_support_forms", list[str]))
 #: How each size rule (``facts.SIZE_RULES``) is said: (form, word), a superlative or an attribute of the target.
 SIZE_WORDS: dict[str, tuple[tuple[Literal["superlative", "attribute"], str], ...]] = {
