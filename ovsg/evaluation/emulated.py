@@ -45,7 +45,7 @@ from ovsg.benchmarks.emulated import (
 )
 from ovsg.benchmarks.metrics import THRESHOLDS, TOP_K, QueryOutcome, failed, outcome, summarize
 from ovsg.evaluation.emulated_output import PAPER_METHODS, PAPER_TOP1_BB, format_markdown, method_label, write_outputs
-from ovsg.grounding.config import GroundingConfig, add_spatial_scorer_argument
+from ovsg.grounding.config import GroundingConfig, add_ablate_argument, add_spatial_scorer_argument
 from ovsg.parsing import PARSERS
 from ovsg.query.dsl import format_dsl
 from ovsg.query.graph import QueryGraph
@@ -95,6 +95,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         help="query parser, or 'oracle': the generated graph (analysis only)",
     )
     add_spatial_scorer_argument(parser)
+    add_ablate_argument(parser)
     parser.add_argument("--frame", default="world", choices=("world", "anchor"), help="frame of left/right/front")
     parser.add_argument(
         "--vocabulary-study",
@@ -125,6 +126,7 @@ def run(args: argparse.Namespace) -> int:
         parser=args.parser,
         spatial_scorer=args.spatial_scorer,
         frame=args.frame,
+        ablate=tuple(args.ablate),
         variants=VARIANTS if args.vocabulary_study else ("standard",),
         verbose=bool(getattr(args, "verbose", False)),
     )
@@ -167,6 +169,8 @@ def command_line(args: argparse.Namespace) -> str:
     ):
         if value != default:
             parts.append(f"{flag} {value}")
+    for part in sorted(set(args.ablate)):
+        parts.append(f"--ablate {part}")
     if tuple(args.kinds) != defaults.kinds:
         parts.append("--kinds " + " ".join(args.kinds))
     if args.methods:
@@ -185,6 +189,8 @@ class Settings:
     parser: str = "offline"
     spatial_scorer: str = GroundingConfig().spatial_scorer
     frame: str = "world"
+    #: Parts of the engine switched off (``GroundingConfig.ablate``).
+    ablate: tuple[str, ...] = ()
     variants: tuple[str, ...] = ("standard",)
     verbose: bool = False
 
@@ -225,7 +231,9 @@ class _Worker:
         grounders = {
             m: Grounder(
                 graph,
-                GroundingConfig(method=m, spatial_scorer=s.spatial_scorer, frame=s.frame, top_k=max(TOP_K)),
+                GroundingConfig(
+                    method=m, spatial_scorer=s.spatial_scorer, frame=s.frame, top_k=max(TOP_K), ablate=s.ablate
+                ),
                 spatial_scorer=self.spatial,
             )
             for m in s.methods
@@ -410,6 +418,7 @@ def summarize_records(records: Sequence[dict[str, Any]], settings: Settings) -> 
         "parser": "oracle (analysis only)" if settings.parser == "oracle" else settings.parser,
         "spatial_scorer": settings.spatial_scorer,
         "frame": settings.frame,
+        "ablate": list(settings.ablate),
         "thresholds": list(THRESHOLDS),
         "top_k": list(TOP_K),
         "variants": variants,

@@ -51,7 +51,9 @@ def format_markdown(report: dict[str, Any]) -> str:
         f"{m['config']['rooms_per_building']} ScanNet {m['config']['split']} scans ({m['scans']} distinct scans, "
         f"{m['objects']} objects, {m['agents']} agents, "
         f"{m['abstract_relations']} abstract relations), seed {m['seed']}; parser {report['parser']}, spatial scorer "
-        f"{report['spatial_scorer']}, {report['frame']} frame; generator {m['generator']} v{m['version']}.",
+        f"{report['spatial_scorer']}, {report['frame']} frame"
+        + (f", ablated: {', '.join(report['ablate'])}" if report.get("ablate") else "")
+        + f"; generator {m['generator']} v{m['version']}.",
         "",
     ]
     for variant, body in report["variants"].items():

@@ -84,12 +84,14 @@ def test_vocabulary_study_reports_both_wordings(tmp_path, capsys, encoders):
 
 
 @needs_data
-def test_kinds_flag_grounds_only_those_kinds(tmp_path, capsys, encoders):
+def test_kinds_and_ablate_flags(tmp_path, capsys, encoders):
     out = tmp_path / "negation"
-    assert emulated.run(_args("--out", str(out), "--json", "--kinds", "negation", "--methods", "likelihood")) == 0
+    argv = ("--out", str(out), "--json", "--kinds", "negation", "--methods", "likelihood", "--ablate", "negation")
+    assert emulated.run(_args(*argv)) == 0
     report = json.loads(capsys.readouterr().out)
-    assert list(report["variants"]["standard"]["queries"]) == ["negation"]
-    assert report["command"].endswith("--kinds negation --methods likelihood")
+    assert list(report["variants"]["standard"]["queries"]) == ["negation"] and report["ablate"] == ["negation"]
+    assert report["command"].endswith("--ablate negation --kinds negation --methods likelihood")
+    assert "ablated: negation" in (out / "table.md").read_text()
 
 
 def test_methods_are_checked_and_ordered():
