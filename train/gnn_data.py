@@ -6,6 +6,8 @@ the ``Grounder`` (the same candidates and pairs the hand-built scorers see) and 
 ``ovsg.scorers.gnn_features.featurize``. The label is the candidate that is the generated target;
 queries whose target is not among the candidates (nothing to rank) are dropped and counted. The
 target id is used for the label only, never as a feature. Results are cached (npz) by config.
+``GNNDataConfig.kinds`` says which emulated query kinds are trained on: the paper's object-only
+and whole by default (what the committed ``gnn_base`` saw); chain, negation and size can be added.
 """
 
 from __future__ import annotations
@@ -89,7 +91,7 @@ def _tables(config: GNNDataConfig, buildings: int, seed: int, workers_log: str) 
                     stats["not_parsed"] += 1
                     continue
             try:
-                table = grounder.match_table(query.star())
+                table = grounder.match_table(query)  # the whole tree, as the benchmark grounds it
             except ValueError:
                 stats["no_candidates"] += 1
                 continue
