@@ -11,12 +11,18 @@ ranking from scratch. Trained listwise over each query's candidates (``train/gnn
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 
 import torch
 from torch import Tensor, nn
-from torch_geometric.nn import MessagePassing
-from torch_geometric.utils import scatter, softmax
+
+with warnings.catch_warnings():
+    # torch_geometric scripts helpers with torch.jit.script at import, which this torch deprecates with a
+    # FutureWarning on every `--method gnn` run: nothing a user of ovsg can act on
+    warnings.filterwarnings("ignore", message=r".*torch\.jit\.script.* is deprecated", category=FutureWarning)
+    from torch_geometric.nn import MessagePassing
+    from torch_geometric.utils import scatter, softmax
 
 from ovsg.models.factory import MODELS
 from ovsg.models.layers import MLP

@@ -100,8 +100,9 @@ def create_app(
             raise ApiError(422, "body", str(err)) from None
         try:
             loaded = await run(lambda: session.add(name, spec, "upload"), None)
-        except ValueError as err:
-            raise ApiError(409, "name", str(err)) from None
+        except ValueError as err:  # another upload took the name meanwhile, or the scene cannot be encoded
+            taken = name in session.scenes
+            raise ApiError(409 if taken else 422, "name" if taken else "body", str(err)) from None
         return loaded.describe()
 
     @app.delete("/scenes/{name}", dependencies=guarded)
