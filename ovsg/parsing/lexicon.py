@@ -205,6 +205,25 @@ VIEW_PREPOSITIONS = _word_set("view_prepositions")
 PART_WORDS = _word_set("part_words")
 #: Words before "one" that pick the referent rather than describe it ("the correct one").
 SELECTION_WORDS = _word_set("selection_words")
+#: Words before a name that pick the referent, not describe it: "the correct bin" is a bin.
+SUBJECTIVE_WORDS = _word_set("subjective_words")
+#: Quantities before a plural ("lots of towels", "a few chairs"): the name is what follows.
+QUANTITY_WORDS = _word_set("quantity_words")
+#: A part of an anchor after a spatial phrase stays in the phrase, the anchor is the whole:
+#: "on the far side of the room" is ``on the far side of -- room``.
+PART_OF_ANCHOR = compile_pattern(_TABLES.take("part_of_anchor", str))
+#: Direction words of a unary place ("on the top right", "in the middle") and their superlative.
+UNARY_DIRECTIONS: dict[str, str] = _TABLES.take("unary_directions", dict[str, str])
+#: "to its left", "on its right side", "at its front": the phrase a direction word means about "it".
+ITS_DIRECTIONS: dict[str, str] = _TABLES.take("its_directions", dict[str, str])
+#: Parts of an entity ("with four legs", "a black screen"): not entities of the scene, left out of the graph.
+ENTITY_PARTS = _word_set("entity_parts")
+#: What "facing" may name that is an orientation, not an entity ("facing the right", "facing forward").
+FACING_DIRECTIONS = _word_set("facing_directions")
+#: Words that name no kind ("the object is a blue pillow"): the noun phrase after a copula names it.
+GENERIC_NOUNS = _word_set("generic_nouns")
+#: Adjectives after a copula that say nothing of the entity itself ("it is visible", "it is next ...").
+PREDICATE_NON_ATTRIBUTES = _word_set("predicate_non_attributes")
 
 # ----------------------------------------------------------------------------- attributes
 #: Words about an entity that are not its kind: a query node keeps them as attributes ("box (brown)").

@@ -45,7 +45,7 @@ import logging
 import re
 import time
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 from ovsg.parsing import lexicon as lx
@@ -63,7 +63,7 @@ _NOUN_TAGS = frozenset({"NN", "NNS", "NNP", "NNPS", "FW"})
 _MODIFIER_TAGS = frozenset({"JJ", "JJR", "VBN", "VBG"})
 #: Tags the tagger gives some nouns it does not know well ("the tallest bookshelf": PRP); inside a
 #: noun phrase, a dictionary noun with one of them is read as a noun.
-_MISTAGGED = frozenset({"PRP", "VB", "VBP", "VBZ", "VBD", "RB"})
+_MISTAGGED = frozenset({"PRP", "VB", "VBP", "VBZ", "VBD", "RB", "JJR"})
 #: Tags of words a command or question opens with ("go get", "could you", "I think").
 _OPENING_TAGS = frozenset({"VB", "VBP", "VBD", "MD", "UH", "WRB", "EX", "PRP", "RB", "RP", "TO", "WP", "WDT"})
 _CONTRACTIONS = {"n't": "not", "'m": "am", "'re": "are", "'ve": "have", "'d": "would", "'ll": "will", "wo": "will"}
@@ -179,6 +179,10 @@ def _tokens(text: str) -> list[_Tok]:
         if word == "ca" and i + 1 < len(doc) and doc[i + 1].text.lower() == "n't":
             word = "can"
         word = _CONTRACTIONS.get(word, word)
+        if out and word == out[-1].word and word.isalpha():
+            continue  # a doubled word: "next to to the desk"
+        if word == "ones":  # "the ones in the corner": "one" standing for a kind
+            word = "one"
         out.append(_Tok(word, raw, t.tag_, t.lemma_.lower(), raw[:1].isupper() and not raw.isupper(), initial, joined))
         initial = word in _SENTENCE_END
         joined = False
@@ -230,6 +234,12 @@ class _Reader:
         self.viewpoint: Viewpoint | None = None
         #: Plural mentions, latest last: what "the one" stands for when no group names it.
         self.kinds: list[QueryNode] = []
+        #: Attributes said of a node after it was named ("it is brown"), by the node's key; ``read``
+        #: writes them into every mention of the node.
+        self.grown: dict[tuple[str, str, tuple[str, ...]], list[str]] = {}
+        self.later = False  # reading a sentence after the one that named the target
+        #: The last relation read, (subject, phrase): what ", not the window sill" denies.
+        self.last_relation: tuple[QueryNode, str] | None = None
 
     # ------------------------------------------------------------------ top level
     def read(self) -> ParsedQuery:
@@ -246,7 +256,44 @@ class _Reader:
         unread = [*self.unread, *(f"word '{w}'" for w in content)]
         if unread:
             log.warning("offline parser: could not read %s of %r", "; ".join(unread), self.text)
-        return ParsedQuery(QueryGraph(self.target, tuple(self.edges), self.viewpoint), tuple(unread))
+        return ParsedQuery(self._grown_graph(), tuple(unread))
+
+    def _grown_graph(self) -> QueryGraph:
+        """The graph with the attributes said of a node later ("the table. It is brown.") in every mention."""
+        assert self.target is not None
+
+        def grow(node: QueryNode | None) -> QueryNode | None:
+            extra = self.grown.get(node.key) if node is not None else None
+            return node if node is None or not extra else QueryNode(node.name, node.type, (*node.attributes, *extra))
+
+        edges: list[QueryEdge] = []
+        for edge in self.edges:
+            grown = replace(edge, subject=grow(edge.subject), object=grow(edge.object), object2=grow(edge.object2))
+            if grown not in edges:
+                edges.append(grown)
+        view = self.viewpoint
+        if view is not None:
+            view = Viewpoint(grow(view.position), grow(view.facing))
+        target = grow(self.target)
+        assert target is not None
+        return QueryGraph(target, tuple(edges), view)
+
+    def _names_target(self, node: QueryNode, merge: bool) -> bool:
+        """Whether a mention is the target again: its name or the name's last words ("the counter" for
+        the kitchen counter), with attributes the target has (or, with ``merge``, any when it has none)."""
+        target = self.target
+        if target is None or node.type != target.type:
+            return False
+        if node.name != target.name and not target.name.endswith(" " + node.name):
+            return False
+        have = {*target.attributes, *self.grown.get(target.key, ())}
+        return set(node.attributes) <= have or (merge and not have)
+
+    def _resolve(self, node: QueryNode) -> QueryNode:
+        """A mention of the target under a shorter name or fewer attributes is the target."""
+        if self.target is not None and node != self.target and self._names_target(node, merge=False):
+            return self.target
+        return node
 
     def _fall_back(self) -> None:
         """No sentence had the shape of a description: take the first noun phrase that names a thing.
@@ -278,6 +325,8 @@ class _Reader:
             self._group()
             fronted = self._fronted_relations()
             mention = self._noun_phrase()
+            if mention is not None and mention.node.name in lx.GENERIC_NOUNS:
+                mention = self._named_after_copula() or mention  # "the object is a blue pillow"
             if mention is not None:
                 self.target = mention.node
                 self._after_noun_phrase(mention)
@@ -286,18 +335,30 @@ class _Reader:
                 self._modifiers(mention.node)
         else:
             # a later sentence about the target: "It might be in the kitchen.", "They are in the drawer."
+            self.later = True
             about_target = self._at_pronoun()
-            self._skip_fillers()  # "it is" and "it should be" are openings too
-            if self._at_pronoun():
+            inverted = self._inverted()  # "To the left of the dresser is a tree."
+            if not inverted:
+                self._skip_fillers()  # "it is" and "it should be" are openings too
+                while self._at_word(self.i, *lx.GLUE) and not self._relation_ahead(self.i):
+                    self.i += 1  # "Placed next to the monitor."
+            if inverted or self._inverted():
+                pass
+            elif self._at_pronoun():
                 self.i += 1
                 about_target = True
-            elif self._relation_ahead(self.i):  # "Maybe under the couch."
+            elif self._relation_ahead(self.i) or self._longest(lx.WITH_WORDS, self.i):  # "Maybe under the couch."
                 about_target = True
             elif not about_target:
                 save = self.i
                 mention = self._noun_phrase()
-                about_target = mention is not None and mention.node.key == self.target.key
-                if not about_target:
+                about_target = mention is not None and self._names_target(mention.node, merge=True)
+                if about_target:
+                    assert mention is not None
+                    self._grow(self.target, mention.node.attributes)
+                elif mention is not None:
+                    self._new_subject(mention)
+                else:
                     self.i = save
             if about_target:
                 self._modifiers(self.target)
@@ -305,6 +366,60 @@ class _Reader:
             self.ignored.append(self.toks[self.i])
             self.i += 1
         self.i += 1  # the sentence end
+
+    def _named_after_copula(self) -> _Mention | None:
+        """The noun phrase after "is a" / "is the", which names what a generic noun stood for."""
+        save = self.i
+        if not self._at_word(self.i, "is", "are", "'s"):
+            return None
+        self.i += 1
+        mention = self._noun_phrase()
+        if mention is None or mention.node.name in lx.GENERIC_NOUNS:
+            self.i = save
+            return None
+        return mention
+
+    def _new_subject(self, mention: _Mention) -> None:
+        """A later sentence about another entity ("There is a lamp behind it."): its relations are kept
+        when they reach an entity already in the graph, else dropped as unread."""
+        assert self.target is not None
+        known = {self.target.key, *(n.key for e in self.edges for n in (e.subject, e.object, e.object2) if n)}
+        count = len(self.edges)
+        self._after_noun_phrase(mention)
+        self._modifiers(mention.node)
+        new = self.edges[count:]
+        if not any(n.key in known for e in new for n in (e.subject, e.object, e.object2) if n is not None):
+            del self.edges[count:]
+            if new:
+                self.unread.append(f"relations of '{mention.node.name}', which reach nothing else named")
+
+    def _inverted(self) -> bool:
+        """ "To the left of the dresser is a tree": a relation, its anchor, a copula, then the subject."""
+        found = self._spatial_at(self.i)
+        if found is None or found[0].inverse:
+            return False
+        entry, end = found
+        save, self.i = self.i, end
+        anchor: QueryNode | None = self.target
+        if self._at_pronoun():
+            self.i += 1
+        else:
+            mention = self._noun_phrase()
+            anchor = None if mention is None else self._resolve(mention.node)
+            if mention is not None:
+                self._after_noun_phrase(mention)
+        if anchor is None or not self._at_word(self.i, "is", "are", "sits", "stands", "sit", "stand", "lies"):
+            self.i = save
+            return False
+        self.i += 1
+        subject = self._noun_phrase()
+        if subject is None:
+            self.i = save
+            return False
+        self._after_noun_phrase(subject)
+        self._add(subject.node, entry.phrase or lx.clean_spatial(self.words[save:end]), anchor)
+        self._modifiers(subject.node)
+        return True
 
     def _skip_fillers(self) -> None:
         """Drop the opening words of a command or question: "can you find", "go get me", "I think"."""
@@ -318,7 +433,13 @@ class _Reader:
 
     def _opening_word(self) -> bool:
         tok = self.toks[self.i]
-        if tok.tag not in _OPENING_TAGS or tok.word in self.scene_words or self._relation_ahead(self.i):
+        if (
+            tok.tag not in _OPENING_TAGS
+            or tok.word in self.scene_words
+            or tok.word in lx.NEGATION_WORDS
+            or (tok.word in {"left", "right"} and self._noun_at(self.i + 1, allow_one=True))  # "left pillow on ..."
+            or self._relation_ahead(self.i)
+        ):
             return False
         if tok.word in lx.FACE_VERBS | lx.STAND_VERBS and self._noun_phrase_ahead(
             self.i + 1 + self._at_word(self.i + 1, *lx.VIEW_PREPOSITIONS)
@@ -465,6 +586,12 @@ class _Reader:
             if word in lx.POLITE or word == "one":
                 self.i += 1
                 continue
+            if self.viewpoint is None and self._viewer_clause_at(self.i) and self._viewpoint():
+                attach, described, repeat = top, top, None  # "the window on the left, when facing the windows"
+                continue
+            if word in {"not", "never"}:
+                self._denied(attach)
+                continue
             if word in {"the", "a"} and self._at_word(self.i + 1, "one"):
                 self.i += 2
                 continue
@@ -478,8 +605,12 @@ class _Reader:
                 or self._between(attach)
                 or self._abstract_passive(attach)
                 or self._with(attach)
+                or self._alone(attach)
+                or self._dressed(attach)
+                or self._unary_direction(attach)
                 or self._spatial(attach)
                 or self._of(attach)
+                or self._predicate(attach)
                 or self._agent_clause(attach)
             )
             if result is not None:
@@ -489,6 +620,44 @@ class _Reader:
             if word not in lx.GLUE and word not in _ADVERBS:
                 self.ignored.append(self.toks[self.i])
             self.i += 1
+
+    def _viewer_clause_at(self, i: int) -> bool:
+        """ "when facing", "if you are standing at", ", facing": a viewer clause inside the description."""
+        word = self.words[i]
+        if word in {"when", "if", "while", "whenever"}:
+            return self._at_word(i + 1, *lx.VIEWER_WORDS, *lx.FACE_VERBS, *lx.STAND_VERBS)
+        return word in lx.FACE_VERBS | lx.STAND_VERBS and i > 0 and self.words[i - 1] == ","
+
+    def _denied(self, attach: QueryNode) -> None:
+        """ "not": the relation after it is negated ("not sitting at a desk", "not the one closest to the
+        door", "not the pillows on the bed"); a bare entity after it denies the last relation read ("on
+        the floor, not the window sill")."""
+        self.i += 1
+        while self._at_word(self.i, *lx.GLUE) and not self._relation_ahead(self.i):
+            self.i += 1
+        save = self.i
+        mention = self._noun_phrase() if not self._relation_ahead(self.i) else None
+        if (
+            mention is not None
+            and self._relation_ahead(self.i)
+            and (mention.node.name == attach.name or self._names_target(mention.node, merge=False))
+        ):
+            mention = None  # "not the pillows on the bed": the target's own kind, then the relation
+        elif mention is None and self._at_word(self.i, "the", "a") and self._at_word(self.i + 1, "one"):
+            self.i += 2
+        elif mention is not None:
+            if self.last_relation is not None:
+                subject, phrase = self.last_relation
+                self._after_noun_phrase(mention)
+                self._add(subject, phrase, self._other_than(subject, self._resolve(mention.node)), negated=True)
+                return
+            self.i = save
+            return
+        count = len(self.edges)
+        for read in (self._superlative, self._between, self._with, self._spatial):
+            if read(attach) is not None:
+                break
+        self.edges[count:] = [replace(e, negated=True) for e in self.edges[count:]]
 
     def _next_attach(self, subject: QueryNode, anchor: QueryNode) -> QueryNode:
         """What a following relation describes: the anchor, unless it is a region or a surface."""
@@ -536,6 +705,11 @@ class _Reader:
                 continue
             save, self.i = self.i, end
             first = self._noun_phrase()
+            others = lx.match_pattern(_OTHER_TWO, self.words, self.i)
+            if first is None and others is not None:  # "between the other two": two of its own kind
+                self.i = others
+                self._add(attach, "between", _other(attach), "spatial", _other(attach))
+                return attach, None
             if first is None:
                 self.i = save
                 return None
@@ -592,6 +766,8 @@ class _Reader:
         if thing is None:
             self.i = save
             return None
+        if thing.node.name.split()[-1] in lx.ENTITY_PARTS:
+            return attach, None  # "with four legs": a part of the entity, not in the graph
         self._after_noun_phrase(thing)
         things = [thing.node]
         while self._at_word(self.i, "and") and self._noun_phrase_ahead(self.i + 1):
@@ -600,6 +776,19 @@ class _Reader:
             assert more is not None
             self._after_noun_phrase(more)
             things.append(more.node)
+        while (
+            self._at_word(self.i, *lx.GLUE, *lx.INTENSIFIERS)
+            and self._spatial_at(self.i) is None
+            and lx.match_pattern(_ITS_DIRECTION, self.words, self.i) is None
+        ):
+            self.i += 1  # "a mirror mounted on top", "three chairs directly behind it"
+        its = lx.match_pattern(_ITS_DIRECTION, self.words, self.i)
+        if its is not None:  # "with a gray chair to its right", "has a table on its left side"
+            direction = next(w for w in self.words[self.i : its] if w in lx.ITS_DIRECTIONS)
+            self.i = its
+            for node in things:
+                self._add(node, lx.ITS_DIRECTIONS[direction], attach, negated=negated)
+            return attach, None
         found = self._spatial_at(self.i)
         if found is None or found[0].inverse:
             # a bare "with": the thing is with the target, in it when the target is a room
@@ -618,18 +807,83 @@ class _Reader:
             self._add(node, phrase, anchor, negated=negated)
         return attach, None
 
+    def _alone(self, attach: QueryNode) -> tuple[QueryNode, _Repeat | None] | None:
+        """ "alone", "(the one) by itself": no other entity of its kind is near it."""
+        end = self._longest(_ALONE, self.i)
+        if end is None:
+            return None
+        self.i = end
+        self._add(_other(attach), "near", attach, negated=True)
+        return attach, None
+
+    def _dressed(self, attach: QueryNode) -> tuple[QueryNode, _Repeat | None] | None:
+        """ "the person in blue", "wearing red": colours after "in" are attributes of what precedes."""
+        if not self._at_word(self.i, "in", "wearing", "dressed"):
+            return None
+        attributes, j = self._attributes_at(self.i + 1 + self._at_word(self.i + 1, "in"))
+        if not attributes or any(a not in lx.COLOUR_WORDS and " " not in a for a in attributes):
+            return None
+        if self._noun_at(j, allow_one=True):
+            return None  # "in white boxes": a relation to the boxes
+        self.i = j
+        self._grow(attach, attributes)
+        return attach, None
+
+    def _unary_direction(self, attach: QueryNode) -> tuple[QueryNode, _Repeat | None] | None:
+        """A place with no anchor: "on the top right" (highest, rightmost), "in the middle", "on the far side".
+
+        Each direction word is a unary superlative of the entity the clause is about; the phrase
+        must end there (no "of", no noun after it: "on the top shelf" names a shelf).
+        """
+        word = self.words[self.i]
+        if word == "the" and self._at_word(self.i + 1, *lx.UNARY_DIRECTIONS) and self._at_word(self.i + 2, "one"):
+            self._add(self.top or attach, lx.UNARY_DIRECTIONS[self.words[self.i + 1]], None, "superlative")
+            self.i += 3  # "the pillows on the sofa, the left one"
+            return attach, None
+        if word not in {"on", "in", "at", "to", "towards", "toward"}:
+            return None
+        j = self.i + 1 + self._at_word(self.i + 1, "the")
+        found: list[str] = []
+        far = False
+        while j < len(self.words):
+            word = self.words[j]
+            if word in lx.UNARY_DIRECTIONS:
+                found.append(lx.UNARY_DIRECTIONS[word])
+            elif word in {"far", "very"}:
+                far = far or word == "far"
+            elif not ((found or far) and word in {"hand", "side", "end", "corner", "part", "area"}):
+                break
+            j += 1
+        if far and not found and self.words[j - 1] in {"side", "end"}:
+            found = ["backmost"]  # "on the far side"
+        if not found or self._at_word(j, "of", "from", "to") or self._noun_at(j, allow_one=False):
+            return None
+        phrase = self._spatial_at(self.i)
+        if phrase is not None and phrase[1] > j:
+            return None  # a longer spatial phrase: "in front and to the left of"
+        self.i = j
+        for word in dict.fromkeys(found):
+            self._add(self.top or attach, word, None, "superlative")
+        return attach, None
+
     def _spatial(self, attach: QueryNode) -> tuple[QueryNode, _Repeat | None] | None:
-        """A spatial relation; "not" before it ("the table not in the row") denies it."""
-        start = self.i + (self.words[self.i] in lx.NEGATION_WORDS)
+        """A spatial relation ("not" before it is read by ``_denied``)."""
+        start = self.i
         found = self._spatial_at(start)
         if found is None:
             return None
         entry, end = found
-        negated = start > self.i
+        if entry.alone is not None and self._noun_at(end, allow_one=False):
+            end = start + 1  # "on the top shelf": "top" names the shelf
+        negated = False
         phrase = entry.phrase or lx.clean_spatial(self.words[start:end])
         save, self.i = self.i, end
         anchor = self._anchor(attach)
         if anchor is None:
+            shared = self._shared_anchor(attach)
+            if shared is not None:  # "above, and to the left of the toilet": one anchor for both
+                self._add(attach, phrase, shared)
+                return attach, None
             if entry.alone is not None:
                 self._add(self.top or attach, entry.alone, None, "superlative")
                 return attach, None
@@ -638,8 +892,25 @@ class _Reader:
         if entry.inverse:
             self._add(anchor, phrase, attach, negated=negated)
             return attach, (attach, phrase, True)
+        if phrase == "facing" and anchor.name in lx.FACING_DIRECTIONS:
+            self.unread.append(f"'facing {anchor.name}': an orientation, which the graph cannot state")
+            return attach, None
+        self.last_relation = (attach, phrase)
         self._add(attach, phrase, anchor, negated=negated)
         return self._next_attach(attach, anchor), (attach, phrase, False)
+
+    def _shared_anchor(self, attach: QueryNode) -> QueryNode | None:
+        """After a phrase without an anchor, ", and <phrase> <anchor>": read that relation, return its anchor."""
+        j = self.i + self._at_word(self.i, ",")
+        if not self._at_word(j, "and", "or") or not self._relation_ahead(j + 1):
+            return None
+        save, self.i = self.i, j + 1
+        count = len(self.edges)
+        read = self._superlative(attach) or self._spatial(attach)
+        if read is None or len(self.edges) == count or self.edges[-1].object is None:
+            self.i = save
+            return None
+        return self.edges[-1].object
 
     def _of(self, attach: QueryNode) -> tuple[QueryNode, _Repeat | None] | None:
         """ "the drawer of the dresser" (a part is in its whole), "the mug of Zoro" (Zoro owns it)."""
@@ -656,6 +927,68 @@ class _Reader:
             return attach, None
         self._add(attach, "in", whole.node)
         return self._next_attach(attach, whole.node), None
+
+    def _predicate(self, attach: QueryNode) -> tuple[QueryNode, _Repeat | None] | None:
+        """After a copula, what the entity is like: "it is brown", "white and cube-shaped", "white in
+        color", "the black one", "a brown box" (its own name): attributes of ``attach``."""
+        if self.i == 0 or self.words[self.i - 1] not in _COPULAS:
+            return None
+        start = self.i
+        j = self.i + self._at_word(self.i, "the", "a", "an")
+        attributes, j = self._attributes_at(j)
+        if self._at_word(j, "one"):
+            j += 1
+        elif self._noun_at(j, allow_one=False):
+            save, self.i = self.i, self.i + self._at_word(self.i, "the", "a", "an")
+            mention = self._noun_phrase()
+            if mention is None or not self._names_target(mention.node, merge=True) and mention.node.name != attach.name:
+                self.i = save
+                return None
+            attributes, j = list(mention.node.attributes), self.i
+        if not attributes:
+            self.i = start
+            return None
+        self.i = lx.match_pattern(_IN_COLOUR, self.words, j) or j
+        self._grow(attach, attributes)
+        return attach, None
+
+    def _attributes_at(self, j: int) -> tuple[list[str], int]:
+        """Adjectives at ``j`` ("white and cube-shaped", "dark blue", "square shaped") and where they end."""
+        found: list[str] = []
+        while j < len(self.toks):
+            word, tag = self.words[j], self.toks[j].tag
+            if found and word in {"and", ",", "or"} and j + 1 < len(self.toks):
+                if not self._attributes_at(j + 1)[0]:
+                    break
+                j += 1
+                continue
+            if word in lx.INTENSIFIERS or word in {"very", "quite", "pretty", "mostly", "all"}:
+                j += 1
+                continue
+            if word in lx.COLOUR_SHADES and self._at_word(j + 1, *lx.COLOUR_WORDS):
+                found.append(f"{word} {self.words[j + 1]}")
+                j += 2
+                continue
+            if j + 1 < len(self.toks) and (self.toks[j + 1].joined or self.words[j + 1] == "shaped") and word.isalpha():
+                found.append(f"{word}-{self.words[j + 1]}")  # "cube-shaped", "square shaped"
+                j += 2
+                continue
+            adjective = (
+                tag == "JJ"
+                and word not in lx.PREDICATE_NON_ATTRIBUTES
+                and word not in lx.SUPERLATIVE_WORDS
+                and self._spatial_at(j) is None
+                and not self._at_word(j + 1, "to", "of", "from", "with", "than")  # "perpendicular to"
+            )
+            if word not in lx.ATTRIBUTE_WORDS and not adjective:
+                break
+            found.append(word)
+            j += 1
+        return found, j
+
+    def _grow(self, node: QueryNode, attributes: Sequence[str]) -> None:
+        if attributes:
+            self.grown.setdefault(node.key, []).extend(a for a in attributes if a not in node.attributes)
 
     def _agent_clause(self, attach: QueryNode) -> tuple[QueryNode, _Repeat | None] | None:
         """A clause whose object is ``attach``: "(that) Zoro likes", "Luffy is neutral to", "Zoro is sitting on"."""
@@ -707,6 +1040,8 @@ class _Reader:
         """The entity after a relation word: a noun phrase, or "it" (the last entity other than ``subject``)."""
         if self._at_pronoun():
             self.i += 1 + self._at_word(self.i + 1, "top")
+            if self.later and self.target is not None and subject.key != self.target.key:
+                return self.target  # a later sentence is about the target: "There is a lamp behind it."
             for node in reversed(self.mentions):
                 if node.key != subject.key:
                     return node
@@ -715,7 +1050,8 @@ class _Reader:
         if mention is None:
             return None
         self._after_noun_phrase(mention)
-        return mention.node
+        other = self._other_than(subject, mention.node)
+        return other if other is not mention.node else self._resolve(mention.node)
 
     def _noun_phrase(self, role: str | None = None) -> _Mention | None:
         """Read a noun phrase at the cursor and move past it; None (cursor unmoved) when there is none."""
@@ -729,6 +1065,12 @@ class _Reader:
                 if (word in lx.DETERMINERS or tok.tag in {"DT", "PDT", "PRP$"}) and word != "one":
                     other = other or word in {"other", "another"}
                     i += 1
+                    continue
+                if word in lx.SUBJECTIVE_WORDS and self._noun_at(i + 1, allow_one=True):
+                    i += 1  # "the correct bin", "the main table"
+                    continue
+                if word in lx.QUANTITY_WORDS and (self._at_word(i + 1, "of") or self._noun_at(i + 1, False)):
+                    count, i = max(count, 2), i + 1 + self._at_word(i + 1, "of")  # "lots of towels", "a few chairs"
                     continue
                 if word in lx.ORDINAL_WORDS and self._noun_at(i + 1, allow_one=True):
                     rank, ordinal_at, i = lx.ORDINAL_WORDS[word], i, i + 1  # "the second chair from the left"
@@ -767,6 +1109,15 @@ class _Reader:
             if word in {"'s", "'"} and tok.tag == "POS" and name and not possessor:
                 possessor, name, i = name, [], i + 1
                 continue
+            if (
+                word == ","
+                and name
+                and self._tag_at(name[-1]) == "JJ"
+                and not any(self._noun_like(k) for k in name)
+                and (self._tag_at(i + 1) == "JJ" or self._noun_at(i + 1, allow_one=True))
+            ):
+                i += 1  # "the small, rainbow towel"
+                continue
             compound = self._compound_at(i)
             if compound is not None and not (name and self._starts_new_entity(i, name)):
                 name.extend(range(i, compound))
@@ -777,7 +1128,7 @@ class _Reader:
             name.append(i)
             i += 1
         if name and self.words[name[-1]] == "one":
-            kind = self.kind or (self.kinds[-1] if self.kinds else None)
+            kind = self.kind or (self.kinds[-1] if self.kinds else None) or self.target
             if kind is None:
                 return None  # "the one on the left" says nothing of what it is
             self.i = name[-1] + 1
@@ -796,16 +1147,18 @@ class _Reader:
         labels = {self._name_text(name, singular) for singular in (True, False)}
         if collective and self.words[name[collective[0] + 1]] == "of" and not labels & self.vocab.objects:
             name, count = name[collective[0] + 2 :], max(count, 2)  # "the (diagonal) row of tables": the tables
+            if len(name) > 1 and self.words[name[0]] in lx.NUMBER_WORDS:
+                count, name = max(count, lx.NUMBER_WORDS[self.words[name[0]]]), name[1:]
         if len(name) > 1 and self._abstract_verb_at(name[-1] + 1) and not self._dictionary_noun(name[-1]):
             name.pop()  # "the mug zoro likes": an unknown last word before a verb is the one who likes
         self.i = name[-1] + 1
         last = self.toks[name[-1]]
         plural = last.tag in {"NNS", "NNPS"} and last.word not in lx.PLURALIA_TANTUM
-        if rank != 1:
+        if ordinal_at >= 0:
             found = self._direction_at(self.i)
             if found is not None:  # "the second chair from the left": leftmost, rank 2
                 superlative, self.i = found
-            else:  # "the second drawer of the dresser": the ordinal is part of the name
+            elif rank != 1:  # "the second drawer of the dresser": the ordinal is part of the name
                 name, rank = [ordinal_at, *name], 1
         node = self._node(name, role)
         if other:  # "the other 2 doors": doors, not the one described
@@ -867,6 +1220,8 @@ class _Reader:
     def _name_word(self, i: int, name: list[int]) -> bool:
         """Whether token ``i`` continues the name being read."""
         tok, word = self.toks[i], self.words[i]
+        if not name and word in lx.COLLECTIVE_NOUNS and self._at_word(i + 1, "of"):
+            return True  # "the set of sinks" ("set" is also a placement verb)
         if not word[:1].isalnum() or word in lx.GLUE or word in lx.PRONOUNS or self._relation_ahead(i):
             return False
         if word in lx.ABSTRACT_VERB_FORMS and name:  # "Luffy dislikes", whatever the tagger says
@@ -878,7 +1233,10 @@ class _Reader:
             return previous is not None and previous.tag == "JJ" and self._tag_at(i + 1) == "JJ"
         if word == "of":  # "bottle of water"
             heads = lx.CONTAINER_NOUNS | lx.COLLECTIVE_NOUNS
-            return previous is not None and previous.word in heads and self._noun_at(i + 1, False)
+            after = i + 1 + (self.words[i + 1] in lx.NUMBER_WORDS if i + 1 < len(self.words) else 0)
+            return previous is not None and previous.word in heads and self._noun_at(after, False)
+        if previous is not None and previous.word == "of" and word in lx.NUMBER_WORDS:
+            return True  # "the set of three sinks"
         if previous is not None and previous.word == "of":
             return tok.tag in _NOUN_TAGS or tok.tag in _MODIFIER_TAGS
         if name and self._starts_new_entity(i, name):
@@ -924,21 +1282,35 @@ class _Reader:
         as_written = self._name_text(name, singular=False)
         if as_written != text and as_written in self.vocab.objects:
             text = as_written  # the scene's own label is plural ("kitchen cabinets", "books")
-        attributes, text = self._split_attributes(text)
+        adjectives = frozenset(
+            self.words[k]
+            for k in name
+            if self.toks[k].tag == "JJ"
+            and self.words[k] not in _POSITION_WORDS
+            and self.words[k] not in lx.ORDINAL_WORDS
+        )
+        attributes, text = self._split_attributes(text, adjectives)
         return QueryNode(text, self._type_of(text, [self.toks[k] for k in name], role), attributes)
 
-    def _split_attributes(self, text: str) -> tuple[tuple[str, ...], str]:
-        """Colour, size, shape and material words before a name are attributes: "light brown box" is
-        ``box (light brown)``, "white and blue vase" ``vase (blue, white)``; a name the scene or the
-        compound table holds whole ("white board" where the scene has one) keeps its words."""
-        if text in self.vocab.objects or text in lx.COMPOUND_NOUNS:
-            return (), text
+    def _split_attributes(self, text: str, adjectives: frozenset[str] = frozenset()) -> tuple[tuple[str, ...], str]:
+        """Colour, size, shape and material words and other adjectives before a name are attributes:
+        "light brown box" is ``box (light brown)``, "white and blue vase" ``vase (blue, white)``, "u
+        shaped table" ``table (u-shaped)``; a name the scene or the compound table holds ("white board"
+        where the scene has one) keeps its words."""
         words, attributes, k = text.split(), [], 0
-        while k < len(words) - 1:
+        last = len(words) - 1
+        for start in range(len(words) - 1):
+            if " ".join(words[start:]) in self.vocab.objects or " ".join(words[start:]) in lx.COMPOUND_NOUNS:
+                last = start
+                break
+        while k < last:
             if words[k] in lx.COLOUR_SHADES and words[k + 1] in lx.COLOUR_WORDS and k + 2 < len(words):
                 attributes.append(f"{words[k]} {words[k + 1]}")
                 k += 2
-            elif words[k] in lx.ATTRIBUTE_WORDS:
+            elif k + 2 < len(words) and words[k + 1] == "shaped":
+                attributes.append(f"{words[k]}-shaped")
+                k += 2
+            elif words[k] in lx.ATTRIBUTE_WORDS or words[k].endswith("-shaped") or words[k] in adjectives:
                 attributes.append(words[k])
                 k += 1
             elif words[k] in {"and", "or"} and attributes and words[k + 1] in lx.ATTRIBUTE_WORDS:
@@ -987,11 +1359,17 @@ class _Reader:
         return max(ends) if ends else None
 
     def _spatial_at(self, i: int) -> tuple[lx.SpatialEntry, int] | None:
+        """The spatial phrase at ``i`` and where it ends; a part of the anchor after the user's words
+        stays in the phrase ("on the far side of the room": the phrase ends after "of")."""
         best: tuple[lx.SpatialEntry, int] | None = None
         for entry in lx.SPATIAL:
             end = lx.match_pattern(entry.pattern, self.words, i)
             if end is not None and (best is None or end > best[1]):
                 best = (entry, end)
+        if best is not None and best[0].phrase is None and not best[0].inverse:
+            part = lx.match_pattern(lx.PART_OF_ANCHOR, self.words, best[1])
+            if part is not None and part - best[1] >= 2 and self.words[part - 2] not in {"the", "a"}:
+                best = (best[0], part)
         return best
 
     def _relation_ahead(self, i: int) -> bool:
@@ -1046,8 +1424,9 @@ class _Reader:
     # ------------------------------------------------------------------ output
     @staticmethod
     def _other_than(subject: QueryNode, node: QueryNode | None) -> QueryNode | None:
-        """A relation between two mentions of one kind links two entities: "the cup next to the cup"."""
-        if node is None or node.key != subject.key:
+        """A relation between two mentions of one kind links two entities: "the cup next to the cup",
+        "the gray chair right of the blue chair" (``other chair (blue)``)."""
+        if node is None or node.name.lower() != subject.name.lower() or node.type != subject.type:
             return node
         return _other(node)
 
@@ -1076,6 +1455,14 @@ def _other(node: QueryNode) -> QueryNode:
     return QueryNode(f"other {node.name}", node.type, node.attributes) if node.type == "object" else node
 
 
+#: Adjectives that name where a thing is, part of its name ("front door", "upper cabinet"), not attributes.
+_POSITION_WORDS = frozenset(lx.UNARY_DIRECTIONS) | lx.PREDICATE_NON_ATTRIBUTES
+_ITS_DIRECTION = lx.compile_pattern("to|on|at|in its " + "|".join(lx.ITS_DIRECTIONS) + " hand? side?")
+_OTHER_TWO = lx.compile_pattern("the? other two|2 ones?")
+#: Words after which an adjective says what the entity is like ("it is brown").
+_COPULAS = frozenset({"is", "are", "was", "were", "'s", "be", "am", "looks", "look", "seems", "appears", "remains"})
+_ALONE = (lx.compile_pattern("all? alone|isolated|solitary"), lx.compile_pattern("by|on itself|its own?"))
+_IN_COLOUR = lx.compile_pattern("in color|colour|shade|tone")
 #: Opening of a group clause: "among the chairs,", "of all the pillows,".
 _GROUP = lx.compile_pattern("among|amongst|of|from all?")
 #: Words never read as nouns, whatever the dictionary says ("left" is also a noun).

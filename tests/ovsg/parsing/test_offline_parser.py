@@ -37,7 +37,7 @@ CASES = [
         "target @ lamp; lamp -- on the left hand side of -- sofa",
     ),
     ("the speaker mounted above the door", "target @ speaker; speaker -- above -- door"),
-    ("find the pillow at the head of the bed", "target @ pillow; pillow -- near -- bed"),
+    ("find the pillow at the head of the bed", "target @ pillow; pillow -- at the head of -- bed"),
     ("the second drawer of the dresser", "target @ second drawer; second drawer -- in -- dresser"),
     # "with ... it", inverse verbs: the other entity is the subject
     ("the chair with the jacket on it", "target @ chair; jacket -- on -- chair"),
@@ -253,9 +253,9 @@ def test_word_salad_gives_a_graph_or_a_value_error() -> None:
 
 def test_ignored_content_words_are_logged(parser: OfflineParser, caplog: pytest.LogCaptureFixture) -> None:
     with caplog.at_level(logging.WARNING, logger="ovsg.parsing.offline"):
-        got = parse_uncached("the chair facing the window")
-    assert got == parse_dsl("target @ chair")
-    assert "could not read word 'facing'; word 'window'" in caplog.text
+        got = parse_uncached("the lamp that flickers next to the window")
+    assert got == parse_dsl("target @ lamp; lamp -- next to -- window")
+    assert "could not read word 'flickers'" in caplog.text
 
 
 # --------------------------------------------------------------------------- what it emits
@@ -390,7 +390,7 @@ def test_a_scene_label_that_is_a_collective_stays_whole(parser: OfflineParser) -
         ("the chair that is third from the right", "target @ chair; chair -- third rightmost [superlative]"),
         ("the middle pillow on the couch", "target @ pillow; pillow -- middle [superlative]; pillow -- on -- couch"),
         ("the longest shelf", "target @ shelf; shelf -- longest [superlative]"),
-        ("the chair in the middle of the room", "target @ chair; chair -- in -- room {region}"),
+        ("the chair in the middle of the room", "target @ chair; chair -- in the middle of -- room {region}"),
     ],
 )
 def test_ordinals_and_the_middle_one(parser: OfflineParser, text: str, expected: str) -> None:

@@ -266,13 +266,13 @@ def test_base_relations_of(phrase: str, relations: tuple[str, ...]) -> None:
     assert base_relations_of(phrase) == relations
 
 
-@pytest.mark.parametrize("phrase, word", [("facing", "facing"), ("xyzzy of", "xyzzy"), ("left of the mug", "mug")])
+@pytest.mark.parametrize("phrase, word", [("hovering", "hovering"), ("xyzzy of", "xyzzy"), ("left of the mug", "mug")])
 def test_unknown_phrase_names_the_word(phrase: str, word: str) -> None:
     with pytest.raises(UnknownPhraseError, match=f"'{word}'"):
         base_relations_of(phrase)
 
 
-@pytest.mark.parametrize("phrase", ["of the", "", "at"])
+@pytest.mark.parametrize("phrase", ["of the", "", "from"])
 def test_phrase_without_relation_word(phrase: str) -> None:
     with pytest.raises(UnknownPhraseError, match="no relation word"):
         base_relations_of(phrase)
@@ -375,8 +375,8 @@ def test_scorer_output_on_a_batch_is_in_unit_interval(scorer: GeometricRuleScore
 
 def test_scorer_check_phrase(scorer: GeometricRuleScorer) -> None:
     scorer.check_phrase("on the left side of")
-    with pytest.raises(ValueError, match="'facing'"):
-        scorer.check_phrase("facing")
+    with pytest.raises(ValueError, match="'hovering'"):
+        scorer.check_phrase("hovering")
     with pytest.raises(UnknownPhraseError):
         scorer.score("xyzzy of", ANCHOR, ANCHOR)
 

@@ -1,0 +1,219 @@
+"""Constructions of human descriptions the offline parser reads (sentences written for these tests).
+
+Each group is one mechanism of the grammar: later sentences merged into one graph, what an entity
+is said to be like, parts of an anchor, places without an anchor, possession, negation, reference,
+viewpoints inside a description, collectives and typos.
+"""
+
+from __future__ import annotations
+
+import pytest
+
+from ovsg.parsing import OfflineParser
+from ovsg.parsing.offline import read_query
+from ovsg.query.dsl import parse_dsl
+
+
+@pytest.fixture(scope="module")
+def parser() -> OfflineParser:
+    return OfflineParser()
+
+
+def check(parser: OfflineParser, text: str, expected: str) -> None:
+    assert parser.parse(text) == parse_dsl(expected), text
+
+
+@pytest.mark.parametrize(
+    "text, expected",
+    [
+        # what the entity is like, said after a copula, in any sentence
+        ("the stool is red. it is under the bar.", "target @ stool (red); stool (red) -- under -- bar"),
+        ("a lamp. the lamp is tall and mushroom-shaped.", "target @ lamp (mushroom-shaped, tall)"),
+        ("the vase is blue in colour", "target @ vase (blue)"),
+        ("the rug is the striped one", "target @ rug (striped)"),
+        ("the bin is next to the door and is a grey bin", "target @ bin (grey); bin (grey) -- next to -- door"),
+        ("the crate is dark green", "target @ crate (dark green)"),
+        # the target named again, by its name or its last word
+        (
+            "the tiny coffee table. the table is left of the sofa.",
+            "target @ coffee table (tiny); coffee table (tiny) -- left of -- sofa",
+        ),
+        ("a kettle. the white kettle is on the stove.", "target @ kettle (white); kettle (white) -- on -- stove"),
+        # a generic noun names nothing: what follows the copula does
+        ("the object is a green mat. it is by the door.", "target @ mat (green); mat (green) -- by -- door"),
+    ],
+)
+def test_what_an_entity_is_like(parser: OfflineParser, text: str, expected: str) -> None:
+    check(parser, text, expected)
+
+
+@pytest.mark.parametrize(
+    "text, expected",
+    [
+        # later sentences about other entities join the graph when they reach it
+        ("the sink is white. there is a mirror above it.", "target @ sink (white); mirror -- above -- sink (white)"),
+        ("a fridge. to the right of the fridge is a broom.", "target @ fridge; broom -- right of -- fridge"),
+        ("the printer. placed beside the copier.", "target @ printer; printer -- beside -- copier"),
+        ("the bench. with two bags.", "target @ bench; bag -- near -- bench"),
+        ("the bench. there is a cat on the sofa.", "target @ bench"),
+    ],
+)
+def test_several_sentences_make_one_graph(parser: OfflineParser, text: str, expected: str) -> None:
+    check(parser, text, expected)
+
+
+@pytest.mark.parametrize(
+    "text, expected",
+    [
+        # a part of the anchor stays in the phrase; the anchor is the whole
+        ("the plant on the far side of the hall", "target @ plant; plant -- on the far side of -- hall {region}"),
+        ("the mat at the foot of the bunk", "target @ mat; mat -- at the foot of -- bunk"),
+        ("the pen under the left side of the desk", "target @ pen; pen -- under the left side of -- desk"),
+        ("the cup next to the corner of the sink", "target @ cup; cup -- next to the corner of -- sink"),
+        ("the fan in the middle of the room", "target @ fan; fan -- in the middle of -- room {region}"),
+        # places without an anchor are superlatives of the entity the clause is about
+        (
+            "the frame is on the top left.",
+            "target @ frame; frame -- highest [superlative]; frame -- leftmost [superlative]",
+        ),
+        ("the stool on the far side", "target @ stool; stool -- backmost [superlative]"),
+        ("the mug in the middle", "target @ mug; mug -- middle [superlative]"),
+        ("the clock up high", "target @ clock; clock -- highest [superlative]"),
+        ("the jar on the top shelf", "target @ jar; jar -- on -- top shelf"),
+        ("the bowl closest to the viewer", "target @ bowl; bowl -- frontmost [superlative]"),
+        # one anchor for two phrases
+        (
+            "the poster is above, and to the right of the bed",
+            "target @ poster; poster -- right of -- bed; poster -- above -- bed",
+        ),
+        (
+            "the stool opposite and farthest from the oven",
+            "target @ stool; stool -- farthest from [superlative] -- oven; stool -- opposite -- oven",
+        ),
+    ],
+)
+def test_places(parser: OfflineParser, text: str, expected: str) -> None:
+    check(parser, text, expected)
+
+
+@pytest.mark.parametrize(
+    "text, expected",
+    [
+        ("the sofa with a lamp to its left", "target @ sofa; lamp -- left of -- sofa"),
+        ("the bed that has a rug on its right side", "target @ bed; rug -- right of -- bed"),
+        ("the desk with a fan mounted on top", "target @ desk; fan -- on top of -- desk"),
+        ("the table with two stools directly behind it", "target @ table; stool -- behind -- table"),
+        ("the crib that has a teddy bear standing behind it", "target @ crib; teddy bear -- behind -- crib"),
+        ("the chair with four legs", "target @ chair"),
+        ("the counter with a few plates on it", "target @ counter; plate -- on -- counter"),
+    ],
+)
+def test_possession(parser: OfflineParser, text: str, expected: str) -> None:
+    check(parser, text, expected)
+
+
+@pytest.mark.parametrize(
+    "text, expected",
+    [
+        ("the bin against the wall", "target @ bin; bin -- against -- wall"),
+        ("the bin pushed up against the wall", "target @ bin; bin -- against -- wall"),
+        ("the stool opposite the fridge", "target @ stool; stool -- opposite -- fridge"),
+        ("the sofa across from the tv", "target @ sofa; sofa -- across from -- tv"),
+        ("the shelf along the wall", "target @ shelf; shelf -- along -- wall"),
+        ("the box touching the door", "target @ box; box -- touching -- door"),
+        ("the chair facing the piano", "target @ chair; chair -- facing -- piano"),
+        ("the cart ahead of the copier", "target @ cart; cart -- ahead of -- copier"),
+        ("the man at the counter", "target @ man {agent}; man {agent} -- at -- counter"),
+        ("the chair facing forward. it is by the desk.", "target @ chair; chair -- by -- desk"),
+    ],
+)
+def test_relation_words(parser: OfflineParser, text: str, expected: str) -> None:
+    check(parser, text, expected)
+
+
+@pytest.mark.parametrize(
+    "text, expected",
+    [
+        ("the stool is not standing at the bar", "target @ stool; stool -- !at -- bar"),
+        ("the mug is on the shelf, not the desk", "target @ mug; mug -- on -- shelf; mug -- !on -- desk"),
+        (
+            "the plate that is not the one closest to the oven",
+            "target @ plate; plate -- !closest to [superlative] -- oven",
+        ),
+        (
+            "a towel on the rack. it is not the towels on the floor.",
+            "target @ towel; towel -- on -- rack; towel -- !on -- floor",
+        ),
+        ("the lamp that is alone", "target @ lamp; other lamp -- !near -- lamp"),
+        ("the correct box is the one by itself", "target @ box; other box -- !near -- box"),
+    ],
+)
+def test_negation(parser: OfflineParser, text: str, expected: str) -> None:
+    check(parser, text, expected)
+
+
+@pytest.mark.parametrize(
+    "text, expected",
+    [
+        # an anchor of the target's own name is another entity of its kind, attributes kept
+        ("the red cup. it is left of the green cup.", "target @ cup (red); cup (red) -- left of -- other cup (green)"),
+        (
+            "the tall lamp is behind the lamp with the shade",
+            "target @ lamp (tall); lamp (tall) -- behind -- other lamp; shade -- near -- other lamp",
+        ),
+        (
+            "the stool next to the stool that is tight against the bar",
+            "target @ stool; stool -- next to -- other stool; other stool -- against -- bar",
+        ),
+        ("the plate between the other two", "target @ plate; plate -- between -- other plate & other plate"),
+        (
+            "the cushion on top of the ones by the window",
+            "target @ cushion; cushion -- on top of -- other cushion; other cushion -- by -- window",
+        ),
+        # "it" in a later sentence is the target
+        (
+            "the lamp is on a desk. there is a cup in front of it.",
+            "target @ lamp; lamp -- on -- desk; cup -- in front of -- lamp",
+        ),
+    ],
+)
+def test_reference(parser: OfflineParser, text: str, expected: str) -> None:
+    check(parser, text, expected)
+
+
+@pytest.mark.parametrize(
+    "text, expected",
+    [
+        ("the bin on the right, when facing the sinks", "target @ bin; bin -- rightmost [superlative]; view @ -> sink"),
+        (
+            "When facing the row of three ovens, it is the oven on the far left.",
+            "target @ oven; oven -- leftmost [superlative]; view @ -> oven",
+        ),
+        (
+            "the pillows on the sofa, the left one",
+            "target @ pillow; pillow -- on -- sofa; pillow -- leftmost [superlative]",
+        ),
+    ],
+)
+def test_viewpoints_and_collectives(parser: OfflineParser, text: str, expected: str) -> None:
+    check(parser, text, expected)
+
+
+@pytest.mark.parametrize(
+    "text, expected",
+    [
+        ("the stool next to to the bar", "target @ stool; stool -- next to -- bar"),
+        ("left mug on the tray", "target @ mug; mug -- leftmost [superlative]; mug -- on -- tray"),
+        ("the small, fluffy blanket", "target @ blanket (fluffy, small)"),
+        ("a brown wooden v shaped desk", "target @ desk (brown, v-shaped, wooden)"),
+        ("the correct kettle on the stove", "target @ kettle; kettle -- on -- stove"),
+        ("the man in red near the door", "target @ man {agent} (red); man {agent} (red) -- near -- door"),
+    ],
+)
+def test_typos_and_adjectives(parser: OfflineParser, text: str, expected: str) -> None:
+    check(parser, text, expected)
+
+
+def test_what_a_later_sentence_could_not_attach_is_reported() -> None:
+    report = read_query("the bench. there is a cat on the sofa.")
+    assert any("cat" in item for item in report.unread)
