@@ -81,10 +81,10 @@ def test_unreadable_spatial_phrase_is_ignored_and_reported(demo_graph, caplog):
     """The rule scorer reads keywords only (the SRP reads any wording)."""
     rules = GroundingConfig(spatial_scorer="rules")
     with caplog.at_level("WARNING", logger="ovsg.grounding.engine"):
-        results = Grounder(demo_graph, rules).ground("target @ cup; cup -- facing -- sofa; cup -- on -- shelf")
-    assert "ignoring the relation" in caplog.text and "'facing'" in caplog.text
+        results = Grounder(demo_graph, rules).ground("target @ cup; cup -- hovering -- sofa; cup -- on -- shelf")
+    assert "ignoring the relation" in caplog.text and "'hovering'" in caplog.text
     assert results[0].node.id == 6  # the readable relation still decides
-    assert "facing" in results[0].explanation["ignored"][0]
+    assert "hovering" in results[0].explanation["ignored"][0]
 
 
 def test_context_the_scene_lacks_gives_zero_scores(demo_graph):
