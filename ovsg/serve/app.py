@@ -14,11 +14,14 @@ import json
 import logging
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
 from typing import Any, TypeVar
 
+import swagger_ui_bundle
 from fastapi import Depends, FastAPI, Request
 from fastapi.exceptions import RequestValidationError
-from fastapi.responses import HTMLResponse, JSONResponse, Response
+from fastapi.openapi.docs import get_swagger_ui_html
+from fastapi.responses import FileResponse, HTMLResponse, JSONResponse, Response
 from starlette.exceptions import HTTPException as StarletteHTTPException
 from starlette.requests import ClientDisconnect
 
@@ -31,6 +34,8 @@ from ovsg.session import Session, UnknownSceneError, scene_name
 
 log = logging.getLogger(__name__)
 T = TypeVar("T")
+DOCS_ASSETS = "/docs-assets"
+SWAGGER_FILES = ("swagger-ui-bundle.js", "swagger-ui.css", "favicon-32x32.png")
 
 
 class ApiError(Exception):
@@ -54,7 +59,8 @@ def create_app(
     """The app. ``token``: when set, every route but ``/``, ``/health`` and the page's script needs
     ``Authorization: Bearer <token>``. ``page(session, needs_token)`` renders ``/``."""
     limits = limits or ServerLimits()
-    app = FastAPI(title="ovsg", version=__version__, description="Ground queries in 3D scene graphs.")
+    # the Swagger page's script and style come from the swagger-ui-bundle wheel, not FastAPI's default CDN
+    app = FastAPI(title="ovsg", version=__version__, description="Ground queries in 3D scene graphs.", docs_url=None)
     worker = ThreadPoolExecutor(max_workers=1, thread_name_prefix="ovsg-session")
     app.router.on_shutdown.append(lambda: worker.shutdown(wait=False, cancel_futures=True))
 
@@ -75,6 +81,22 @@ def create_app(
 
     guarded = [Depends(authorised)]
     _add_error_handlers(app)
+
+    @app.get("/docs", include_in_schema=False)
+    def docs() -> HTMLResponse:
+        return get_swagger_ui_html(
+            openapi_url="/openapi.json",
+            title="ovsg API",
+            swagger_js_url=f"{DOCS_ASSETS}/swagger-ui-bundle.js",
+            swagger_css_url=f"{DOCS_ASSETS}/swagger-ui.css",
+            swagger_favicon_url=f"{DOCS_ASSETS}/favicon-32x32.png",
+        )
+
+    @app.get(DOCS_ASSETS + "/{name}", include_in_schema=False)
+    def docs_asset(name: str) -> FileResponse:
+        if name not in SWAGGER_FILES:
+            raise ApiError(404, "name", f"no documentation asset {name!r}")
+        return FileResponse(Path(swagger_ui_bundle.swagger_ui_path) / name)
 
     @app.get("/health")
     def health() -> dict[str, Any]:

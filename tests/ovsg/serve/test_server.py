@@ -186,6 +186,13 @@ def test_the_viewer_page_and_its_figures(server: ServerProcess) -> None:
     assert set(explains) == {0, 1}
 
 
+def test_api_docs_work_offline(server: ServerProcess) -> None:
+    docs = httpx.get(f"{server.url}/docs")
+    assert docs.status_code == 200 and "/docs-assets/swagger-ui-bundle.js" in docs.text and "cdn" not in docs.text
+    assert httpx.get(f"{server.url}/docs-assets/swagger-ui-bundle.js").status_code == 200
+    assert "/ground" in httpx.get(f"{server.url}/openapi.json").json()["paths"]
+
+
 def test_a_restarted_server_answers_the_same(server: ServerProcess) -> None:
     query = {"scene": "demo", "query": "the mug Zoro likes, right of the espresso machine"}
     before = httpx.post(f"{server.url}/ground", json=query).json()
