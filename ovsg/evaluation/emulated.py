@@ -2,8 +2,9 @@
 
 ``ovsg eval emulated`` generates the benchmark of ``ovsg.benchmarks.emulated`` (seeded),
 grounds every query with each method and prints the paper's table: grounding success
-(IoU_BB >= t) top-1 and top-3 at t = 0.15 / 0.25 / 0.5 / 0.75 and the mean IoU_BB, for
-object-only and whole queries, the context-free "OVIR-3D (semantic)" baseline against
+(IoU_BB >= t) top-1 and top-3 at t = 0.15 / 0.25 / 0.5 / 0.75 and the mean IoU_BB, per query
+kind (the paper's object-only and whole, and the added chain, negation and size; ``--kinds``
+picks some), with top-1 @0.5 of every method on every kind first; the context-free "OVIR-3D (semantic)" baseline against
 OVSG-J / -S / -L and every other registered graph scorer. ``table.md``, ``table.json``,
 ``table.png`` and ``queries.jsonl`` (every query with each method's top 3) go to ``--out``.
 
@@ -44,7 +45,7 @@ from ovsg.benchmarks.emulated import (
 )
 from ovsg.benchmarks.metrics import THRESHOLDS, TOP_K, QueryOutcome, failed, outcome, summarize
 from ovsg.evaluation.emulated_output import PAPER_METHODS, PAPER_TOP1_BB, format_markdown, method_label, write_outputs
-from ovsg.grounding.config import GroundingConfig, add_spatial_scorer_argument
+from ovsg.grounding.config import GroundingConfig, add_ablate_argument, add_spatial_scorer_argument
 from ovsg.parsing import PARSERS
 from ovsg.query.dsl import format_dsl
 from ovsg.query.graph import QueryGraph
@@ -78,6 +79,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument("--seed", type=int, default=defaults.seed)
     parser.add_argument(
+        "--kinds",
+        nargs="+",
+        default=list(defaults.kinds),
+        choices=QUERY_KINDS,
+        help="query kinds to generate and ground (default: all; a kind left out leaves the others unchanged)",
+    )
+    parser.add_argument(
         "--methods", nargs="+", default=None, help="graph scorers (default: every registered one, the paper's first)"
     )
     parser.add_argument(
@@ -87,6 +95,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         help="query parser, or 'oracle': the generated graph (analysis only)",
     )
     add_spatial_scorer_argument(parser)
+    add_ablate_argument(parser)
     parser.add_argument("--frame", default="world", choices=("world", "anchor"), help="frame of left/right/front")
     parser.add_argument(
         "--vocabulary-study",
@@ -110,12 +119,14 @@ def run(args: argparse.Namespace) -> int:
         rooms_per_building=args.rooms,
         agents_per_building=args.agents,
         queries_per_building=args.queries,
+        kinds=tuple(args.kinds),
     )
     settings = Settings(
         methods=tuple(resolve_methods(args.methods)),
         parser=args.parser,
         spatial_scorer=args.spatial_scorer,
         frame=args.frame,
+        ablate=tuple(args.ablate),
         variants=VARIANTS if args.vocabulary_study else ("standard",),
         verbose=bool(getattr(args, "verbose", False)),
     )
@@ -158,6 +169,10 @@ def command_line(args: argparse.Namespace) -> str:
     ):
         if value != default:
             parts.append(f"{flag} {value}")
+    for part in sorted(set(args.ablate)):
+        parts.append(f"--ablate {part}")
+    if tuple(args.kinds) != defaults.kinds:
+        parts.append("--kinds " + " ".join(args.kinds))
     if args.methods:
         parts.append("--methods " + " ".join(args.methods))
     if args.vocabulary_study:
@@ -174,6 +189,8 @@ class Settings:
     parser: str = "offline"
     spatial_scorer: str = GroundingConfig().spatial_scorer
     frame: str = "world"
+    #: Parts of the engine switched off (``GroundingConfig.ablate``).
+    ablate: tuple[str, ...] = ()
     variants: tuple[str, ...] = ("standard",)
     verbose: bool = False
 
@@ -214,7 +231,9 @@ class _Worker:
         grounders = {
             m: Grounder(
                 graph,
-                GroundingConfig(method=m, spatial_scorer=s.spatial_scorer, frame=s.frame, top_k=max(TOP_K)),
+                GroundingConfig(
+                    method=m, spatial_scorer=s.spatial_scorer, frame=s.frame, top_k=max(TOP_K), ablate=s.ablate
+                ),
                 spatial_scorer=self.spatial,
             )
             for m in s.methods
@@ -268,7 +287,7 @@ def answers(
     if query is None:
         return {m: {"top": [], "iou_bb": [], "error": "not parsed"} for m in grounders}
     try:
-        table = next(iter(grounders.values())).match_table(query.star())
+        table = next(iter(grounders.values())).match_table(query)
     except ValueError as err:
         return {m: {"top": [], "iou_bb": [], "error": str(err)} for m in grounders}
     return {m: _answer(grounder, table, target, kind) for m, grounder in grounders.items()}
@@ -368,13 +387,19 @@ def outcomes_of(records: Sequence[dict[str, Any]], method: str, variant: str) ->
     return out
 
 
+def kinds_of(records: Sequence[dict[str, Any]]) -> list[str]:
+    """The query kinds the records hold, in ``QUERY_KINDS`` order."""
+    present = {r["kind"] for r in records}
+    return [k for k in QUERY_KINDS if k in present]
+
+
 def summarize_records(records: Sequence[dict[str, Any]], settings: Settings) -> dict[str, Any]:
     """The report: per variant, per method and query kind, the metrics of ``ovsg.benchmarks.metrics``."""
     variants: dict[str, Any] = {}
     for variant in settings.variants:
         rows = [r for r in records if r["variant"] == variant]
         queries = {}
-        for kind in QUERY_KINDS:
+        for kind in kinds_of(rows):
             of_kind = [r for r in rows if r["kind"] == kind]
             n = len(of_kind)
             queries[kind] = {
@@ -386,13 +411,14 @@ def summarize_records(records: Sequence[dict[str, Any]], settings: Settings) -> 
         methods = {}
         for m in settings.methods:
             summary = summarize(outcomes_of(rows, m, variant))
-            methods[m] = {"label": method_label(m), **{k: summary.get(k) for k in QUERY_KINDS}}
+            methods[m] = {"label": method_label(m), **{k: summary.get(k) for k in queries}}
         variants[variant] = {"queries": queries, "methods": methods}
     return {
         "benchmark": "emulated",
         "parser": "oracle (analysis only)" if settings.parser == "oracle" else settings.parser,
         "spatial_scorer": settings.spatial_scorer,
         "frame": settings.frame,
+        "ablate": list(settings.ablate),
         "thresholds": list(THRESHOLDS),
         "top_k": list(TOP_K),
         "variants": variants,
@@ -404,21 +430,29 @@ def graph_signature(graph: QueryGraph) -> tuple[Any, ...]:
     """What a query graph says, up to wording: names (singular, lower case), types, relation meanings.
 
     Spatial phrases are compared by the base relations they assert (``base_relations_of``), so
-    "to the left of" and "left of" agree; names up to number (``concept``: "kitchen cabinets"
-    and "kitchen cabinet" agree).
+    "to the left of" and "left of" agree, superlatives by what they compare ("largest" and
+    "biggest" agree); names up to number (``concept``: "kitchen cabinets" and "kitchen cabinet"
+    agree) with their attributes; negation and rank count.
     """
     from ovsg.spatial.keywords import base_relations_of
+    from ovsg.spatial.superlatives import read_superlative
 
-    def name(node: Any) -> tuple[str, str]:
-        return (concept(node.name), node.type)
+    def name(node: Any) -> tuple[str, str, tuple[str, ...]]:
+        return (concept(node.name), node.type, node.attributes)
 
     edges = []
     for e in graph.edges:
-        meaning: tuple[str, ...] = (e.phrase.lower(),)
+        meaning: tuple[Any, ...] = (e.phrase.lower(),)
         if e.type == "spatial":
             try:
                 meaning = base_relations_of(e.phrase)
             except ValueError:
                 pass
-        edges.append((name(e.subject), e.type, meaning, tuple(name(n) for n in e.objects)))
+        elif e.type == "superlative":
+            try:
+                sup = read_superlative(e.phrase)
+                meaning = (sup.measure, sup.maximise)
+            except ValueError:
+                pass
+        edges.append((name(e.subject), e.type, meaning, e.negated, e.rank, tuple(name(n) for n in e.objects)))
     return (name(graph.target), tuple(sorted(edges)))
