@@ -208,7 +208,7 @@ def run_benchmark(
         rng = np.random.default_rng(seed)
         spec = synthetic_scene(n, rng)
         rows.append(time_scene(spec, encoders, sample_queries(spec, queries, rng), config))
-    from ovsg.evaluation.parse_eval import load_benchmark
+    from ovsg.evaluation.parse_eval import REAL_BENCHMARK, load_benchmark, load_real_benchmark
     from ovsg.evaluation.srp_eval import time_srp_batch
     from ovsg.parsing import time_offline_parse
 
@@ -223,5 +223,7 @@ def run_benchmark(
         "seed": seed,
         "rows": rows,
         "offline_parse": time_offline_parse([case.query for case in load_benchmark()]),
+        # the human descriptions of the real benchmark's dev file (1-4 sentences each; never the held-out file)
+        "offline_parse_real": time_offline_parse([case.utterance for case in load_real_benchmark(REAL_BENCHMARK[:1])]),
         "srp_batch": srp,
     }

@@ -306,6 +306,8 @@ def _bench(args: argparse.Namespace) -> int:
         )
     parse = report["offline_parse"]
     print(f"offline parse (English -> query graph): p50 {parse['p50_ms']:.2f} ms, p95 {parse['p95_ms']:.2f} ms")
+    real = report["offline_parse_real"]
+    print(f"offline parse, real descriptions (dev): p50 {real['p50_ms']:.2f} ms, p95 {real['p95_ms']:.2f} ms")
     if report["srp_batch"] is not None:
         srp = report["srp_batch"]
         print(f"SRP, one batch of {srp['pairs']} pose pairs: p50 {srp['p50_ms']:.2f} ms, p95 {srp['p95_ms']:.2f} ms")

@@ -336,7 +336,9 @@ class _Reader:
         else:
             # a later sentence about the target: "It might be in the kitchen.", "They are in the drawer."
             self.later = True
-            about_target = self._at_pronoun()
+            # "When standing in the room looking at the shoes, they are ...": the target follows
+            viewed = self.viewpoint is None and self._viewer_clause_at(self.i) and self._viewpoint()
+            about_target = viewed or self._at_pronoun()
             inverted = self._inverted()  # "To the left of the dresser is a tree."
             if not inverted:
                 self._skip_fillers()  # "it is" and "it should be" are openings too
@@ -941,8 +943,9 @@ class _Reader:
         elif self._noun_at(j, allow_one=False):
             save, self.i = self.i, self.i + self._at_word(self.i, "the", "a", "an")
             mention = self._noun_phrase()
-            if mention is None or not self._names_target(mention.node, merge=True) and mention.node.name != attach.name:
-                self.i = save
+            same = mention is not None and (self._names_target(mention.node, True) or mention.node.name == attach.name)
+            if mention is None or not (same or (mention.node.attributes and self._clause_ends(self.i))):
+                self.i = save  # "is a brown box" (its own name), "are the blue flip flops" (another word for it)
                 return None
             attributes, j = list(mention.node.attributes), self.i
         if not attributes:
@@ -1105,6 +1108,9 @@ class _Reader:
                     return _Mention(group.node, group.count, lx.SUPERLATIVE_WORDS[word])
                 if word in {"left", "right"} and self._noun_at(i + 1, allow_one=True):
                     superlative, i = word + "most", i + 1
+                    if self._at_word(i, "side", "hand") and self._noun_at(i + 1 + self._at_word(i, "hand"), True):
+                        i += 1 + self._at_word(i, "hand")  # "the left side pillow"
+                        i += self._at_word(i, "side")
                     continue
             if word in {"'s", "'"} and tok.tag == "POS" and name and not possessor:
                 possessor, name, i = name, [], i + 1

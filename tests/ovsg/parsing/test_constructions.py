@@ -33,6 +33,7 @@ def check(parser: OfflineParser, text: str, expected: str) -> None:
         ("the rug is the striped one", "target @ rug (striped)"),
         ("the bin is next to the door and is a grey bin", "target @ bin (grey); bin (grey) -- next to -- door"),
         ("the crate is dark green", "target @ crate (dark green)"),
+        ("the sofa is a grey couch", "target @ sofa (grey)"),
         # the target named again, by its name or its last word
         (
             "the tiny coffee table. the table is left of the sofa.",
@@ -192,6 +193,11 @@ def test_reference(parser: OfflineParser, text: str, expected: str) -> None:
         (
             "the pillows on the sofa, the left one",
             "target @ pillow; pillow -- on -- sofa; pillow -- leftmost [superlative]",
+        ),
+        ("the right side lamp on the desk", "target @ lamp; lamp -- rightmost [superlative]; lamp -- on -- desk"),
+        (
+            "The mugs are the green ones. When standing at the sink looking at the mugs, it is the middle one.",
+            "target @ mug (green); mug (green) -- middle [superlative]; view @ sink -> mug (green)",
         ),
     ],
 )
