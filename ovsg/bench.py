@@ -224,6 +224,6 @@ def run_benchmark(
         "rows": rows,
         "offline_parse": time_offline_parse([case.query for case in load_benchmark()]),
         # the human descriptions of the real benchmark's dev file (1-4 sentences each; never the held-out file)
-        "offline_parse_real": time_offline_parse([case.utterance for case in load_real_benchmark(REAL_BENCHMARK[:1])]),
+        "offline_parse_real": time_offline_parse([case.query for case in load_real_benchmark(REAL_BENCHMARK[:1])]),
         "srp_batch": srp,
     }
