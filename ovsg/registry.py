@@ -14,6 +14,8 @@ import importlib
 from collections.abc import Callable, Iterator
 from typing import Generic, TypeVar
 
+from ovsg.quoting import excerpt
+
 T = TypeVar("T")
 
 
@@ -65,7 +67,7 @@ class Registry(Generic[T]):
             if key not in self._entries:
                 raise RuntimeError(f"module {self._lazy[key]} did not register the {self.kind} {key!r}")
         if key not in self._entries:
-            raise ValueError(f"unknown {self.kind} {name!r}; choose one of: {', '.join(self.names())}")
+            raise ValueError(f"unknown {self.kind} {excerpt(name)}; choose one of: {', '.join(self.names())}")
         return self._entries[key]
 
     def names(self) -> list[str]:

@@ -15,7 +15,7 @@ PACKAGE = Path(__file__).resolve().parents[1] / "ovsg"
 
 #: Lowest first: a module may import its own layer and the layers before it, never a later one.
 LAYERS: list[tuple[str, ...]] = [
-    ("registry", "resources", "word_tables"),
+    ("registry", "resources", "word_tables", "quoting"),
     ("graph",),
     ("encoders",),
     ("scenes",),

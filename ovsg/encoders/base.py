@@ -75,6 +75,14 @@ class TextEncoder(ABC):
         """Shapes: returns (dim,)."""
         return self.encode([text])[0]
 
+    def knows_word(self, word: str) -> bool:
+        """Whether ``word`` is whole in the encoder's vocabulary (not pieced together from fragments).
+
+        A reader of a fixed vocabulary (the SRP's phrase check) trusts only such words; an encoder
+        without a word vocabulary says True.
+        """
+        return True
+
 
 _INSTANCES: dict[tuple[type[TextEncoder], tuple[tuple[str, object], ...]], TextEncoder] = {}
 

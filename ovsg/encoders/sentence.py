@@ -55,6 +55,10 @@ class SentenceEncoder(TextEncoder):
         self.dim = self._model.config.hidden_size
         log.info("loaded %s (dim %d) from %s", self.encoder_id, self.dim, path)
 
+    def knows_word(self, word: str) -> bool:
+        """A word the WordPiece vocabulary holds whole ("above": yes; "flibbers": fl + ##ib + ##bers, no)."""
+        return self._tokenizer.token_to_id(word.lower()) is not None
+
     def _encode_batch(self, texts: list[str]) -> np.ndarray:
         """Shapes: returns (len(texts), dim), unit rows."""
         import torch

@@ -23,12 +23,14 @@ import numpy as np
 from scipy.spatial import cKDTree
 from scipy.special import log_expit
 
+from ovsg.encoders.base import TextEncoder
 from ovsg.graph.predicates import canonical_predicate
 from ovsg.graph.scene_graph import Node, SceneGraph
 from ovsg.graph.types import relation_type
 from ovsg.grounding.config import GroundingConfig
 from ovsg.query.dsl import format_edge, parse_dsl
 from ovsg.query.graph import Neighbour, QueryGraph, QueryNode, Viewpoint
+from ovsg.quoting import excerpt
 from ovsg.scorers import SCORERS, EdgePairs, MatchTable, ScoredCandidates
 from ovsg.scorers.match_table import negated_pairs
 from ovsg.spatial.frames import WORLD_LOOK, look_for_anchor, to_frame
@@ -41,6 +43,10 @@ log = logging.getLogger(__name__)
 
 #: A target name farther than this (1 - cosine) from every scene node is reported as unmatched.
 WEAK_MATCH_DISTANCE = 0.5
+#: A best match farther than this is weak when name and label each hold a word the other lacks (``weak_match``).
+KIND_MISMATCH_DISTANCE = 0.4
+#: Two single words match within this distance ("mug" and "cup" do; "drop" and "kitchen" do not).
+WORD_MATCH_DISTANCE = 0.5
 #: "between": nearest anchors of each name paired per candidate (BETWEEN_K**2 triples at most).
 BETWEEN_K = 8
 #: "between" holds when more than this share of the target's footprint lies between the anchors ...
@@ -146,15 +152,18 @@ class Grounder:
                 f"scene {self.graph.name!r} has no {query.target.type} nodes, so the target "
                 f"{query.target.name!r} cannot be grounded (it has: {', '.join(self.graph.types)})"
             )
-        if dist.min() > WEAK_MATCH_DISTANCE:
-            best = self.graph.nodes[nodes[int(dist.argmin())]]
+        best = self.graph.nodes[nodes[int(dist.argmin())]]
+        encoder = self.graph.encoders.for_node_type(query.target.type)
+        weak = weak_match(query.target.name, best.text, float(dist.min()), encoder, self.graph.features(best.type))
+        if weak:
             log.warning(
-                "no %s in scene %r resembles %r (closest: %r at distance %.2f); the results are guesses",
+                "no %s in scene %s matches %s well (closest: %s at distance %.2f; %s); the results are guesses",
                 query.target.type,
-                self.graph.name,
-                query.target.name,
-                best.text,
+                excerpt(self.graph.name),
+                excerpt(query.target.name),
+                excerpt(best.text),
                 float(dist.min()),
+                weak,
             )
         keep = np.flatnonzero(dist <= dist.min() + self.config.candidate_margin)
         keep = keep[np.argsort(dist[keep], kind="stable")[: self.config.max_candidates]]
@@ -406,6 +415,43 @@ class Grounder:
         if edge.kind == "stated":
             return self.graph.relations[edge.neighbour.edge.type].texts[int(edge.relation[p])]
         return {"pose": "pose pair", "between": "position between the two", "rank": "rank among candidates"}[edge.kind]
+
+
+def weak_match(name: str, label: str, distance: float, encoder: TextEncoder, features: np.ndarray) -> str | None:
+    """Why a target name's best match (``label`` at ``distance``) is weak, or None when it is not.
+
+    Three ways: nothing is close (``WEAK_MATCH_DISTANCE``); the name holds words its encoder cannot
+    read whole that match no scene node either ("die Tasse": the match rests on the other words); or
+    a middling match (``KIND_MISMATCH_DISTANCE``) where name and label each hold a word the other
+    lacks, two kinds of one thing ("drop table" and "kitchen table"). Sentence features of phrases
+    that share one word sit near 0.5 whatever the other words say, so distance alone misses these.
+
+    Shapes:
+        features: (N, D) unit rows of the scene nodes of the target's type.
+    """
+    if distance > WEAK_MATCH_DISTANCE:
+        return "nothing in the scene resembles it"
+    words = [w for w in name.split() if w not in ("other", "another")]
+    unread = [
+        w
+        for w in words
+        if not encoder.knows_word(w) and float((1.0 - features @ encoder.encode_one(w)).min()) > WEAK_MATCH_DISTANCE
+    ]
+    if unread:
+        return f"the encoder does not know {', '.join(map(excerpt, unread[:3]))} and the scene has nothing like it"
+    if distance > KIND_MISMATCH_DISTANCE:
+        own, theirs = _unmatched_words(words, label.split(), encoder), _unmatched_words(label.split(), words, encoder)
+        if own and theirs:
+            return f"{excerpt(own[0])} and {excerpt(theirs[0])} name different kinds"
+    return None
+
+
+def _unmatched_words(words: list[str], others: list[str], encoder: TextEncoder) -> list[str]:
+    """Words with no word of ``others`` within ``WORD_MATCH_DISTANCE``."""
+    if not words or not others:
+        return list(words)
+    close = (1.0 - encoder.encode(words) @ encoder.encode(others).T).min(axis=1) <= WORD_MATCH_DISTANCE  # (W,)
+    return [w for w, ok in zip(words, close) if not ok]
 
 
 def _warn_unscored(graph: QueryGraph) -> None:

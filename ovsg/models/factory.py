@@ -126,6 +126,7 @@ def export(model: nn.Module, path: str | Path, card: dict[str, Any] | None = Non
     # the same weights two different files (sha256); the arch is the card's
     save_model(model, str(weights), metadata={"format": "pt"})
     card_file.write_text(text, encoding="utf-8")
+    weights.chmod(card_file.stat().st_mode & 0o777)  # safetensors writes 0600; the pair is shared alike
     log.info("exported %s to %s", arch, weights)
     return weights
 
@@ -156,17 +157,52 @@ def read_card(path: str | Path, hint: str = "e.g. at the end of `python train/sr
 
 
 def load(path: str | Path) -> nn.Module:
-    """Rebuild an exported model from its card and load its weights strictly (eval mode, CPU)."""
+    """Rebuild an exported model from its card and load its weights strictly (eval mode, CPU).
+
+    The file's header is checked against the card's model first, so a file that is not safetensors
+    or holds other shapes fails at once, naming the first tensor that differs.
+    """
+    from safetensors import SafetensorError
     from safetensors.torch import load_model
 
     card = read_card(path)
     weights, _ = checkpoint_files(path)
     model = MODELS.get(card["arch"])(build_config(card["arch"], dict(card["model"])))
+    stored = weight_shapes(weights)
+    for name, tensor in model.state_dict().items():
+        if stored.get(name, list(tensor.shape)) != list(tensor.shape):
+            raise ValueError(
+                f"{weights}: its shapes do not match its card: {name} is {stored[name]} in the file, "
+                f"{list(tensor.shape)} for the {card['arch']} model the card describes; export the two together"
+            )
     try:
         load_model(model, str(weights), strict=True, device="cpu")
-    except RuntimeError as err:
+    except (RuntimeError, SafetensorError) as err:
         raise ValueError(f"{weights} does not match the {card['arch']} model its card describes: {err}") from err
     return model.eval()
+
+
+def weight_shapes(weights: Path) -> dict[str, list[int]]:
+    """Tensor name -> shape from a safetensors file's header, read without loading a tensor.
+
+    A safetensors file starts with the header's length (8 bytes, little endian), then the header: JSON.
+    """
+    size = weights.stat().st_size
+    with weights.open("rb") as f:
+        length = int.from_bytes(f.read(8), "little")
+        header = f.read(length) if 0 < length <= size - 8 else b""
+    try:
+        doc = json.loads(header.decode("utf-8")) if header else None
+    except (UnicodeDecodeError, json.JSONDecodeError):
+        doc = None
+    if not isinstance(doc, dict) or not all(
+        isinstance(v, dict) and "shape" in v for k, v in doc.items() if k != "__metadata__"
+    ):
+        raise ValueError(
+            f"{weights} is not a safetensors file (its header does not read); export the model with "
+            "ovsg.models.export (its card beside it)"
+        )
+    return {k: list(v["shape"]) for k, v in doc.items() if k != "__metadata__"}
 
 
 def verify_card(card: dict[str, Any], expected: dict[str, Any], where: str | Path) -> None:

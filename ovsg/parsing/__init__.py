@@ -15,6 +15,7 @@ from ovsg.parsing.offline import OfflineParser, time_offline_parse
 from ovsg.parsing.vocabulary import SceneVocabulary
 from ovsg.query.dsl import parse_dsl
 from ovsg.query.graph import QueryGraph
+from ovsg.quoting import excerpt
 
 __all__ = [
     "PARSERS",
@@ -33,6 +34,8 @@ __all__ = [
 ]
 
 _DSL_TARGET = re.compile(r"\btarget\s*@", re.IGNORECASE)
+#: Longest query read, in characters (the longest ScanRefer description is under 500).
+MAX_QUERY_LENGTH = 2000
 
 
 def looks_like_dsl(text: str) -> bool:
@@ -64,6 +67,11 @@ def parse_query_with_report(
     text: str, parser: str = "offline", vocabulary: SceneVocabulary | None = None, dsl: bool | None = None
 ) -> ParsedQuery:
     """``parse_query``, plus what of an English query the parser could not read (DSL is read whole or refused)."""
+    if len(text) > MAX_QUERY_LENGTH:
+        raise ValueError(
+            f"the query is {len(text):,} characters long; at most {MAX_QUERY_LENGTH:,} are read (it starts "
+            f"{excerpt(text, 40)})"
+        )
     if dsl is None:
         dsl = looks_like_dsl(text)
     if dsl:

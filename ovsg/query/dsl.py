@@ -29,6 +29,7 @@ import re
 from dataclasses import replace
 
 from ovsg.query.graph import QueryEdge, QueryGraph, QueryNode, Viewpoint
+from ovsg.quoting import excerpt
 
 # NAME, then an optional {TYPE}, then optional (ATTRIBUTE, ...); a name holds no DSL delimiter.
 _NODE = (
@@ -78,7 +79,7 @@ def parse_dsl(text: str) -> QueryGraph:
             if line.lower().startswith("target") and "@" in line:
                 match = _TARGET_RE.match(line)
                 if not match:
-                    raise DSLError(f"expected '{TARGET_FORM}', got {line!r}{_attribute_hint(line)}")
+                    raise DSLError(f"expected '{TARGET_FORM}', got {excerpt(line)}{_attribute_hint(line)}")
                 if target is not None:
                     raise DSLError("a query has one target line; this is the second")
                 target = _node(match, "node")
@@ -92,7 +93,7 @@ def parse_dsl(text: str) -> QueryGraph:
                 continue
             match = _EDGE_RE.match(line)
             if not match or (match["obj"] is None and (match["rtype"] or "").strip().lower() != "superlative"):
-                raise DSLError(f"expected '{TARGET_FORM}' or '{EDGE_FORM}', got {line!r}{_attribute_hint(line)}")
+                raise DSLError(f"expected '{TARGET_FORM}' or '{EDGE_FORM}', got {excerpt(line)}{_attribute_hint(line)}")
             rtype = match["rtype"] or "spatial"
             phrase, negated, rank = _phrase(match["phrase"], rtype)
             subject, obj, obj2 = (_node(match, g) for g in ("subj", "obj", "obj2"))
@@ -134,14 +135,14 @@ def _phrase(raw: str, rtype: str) -> tuple[str, bool, int]:
     if negated:
         phrase = phrase[1:].strip()
         if phrase.startswith("!"):
-            raise DSLError(f"{raw.strip()!r}: a negated phrase has one '!', as in '!on'")
+            raise DSLError(f"{excerpt(raw.strip())}: a negated phrase has one '!', as in '!on'")
     if rtype.strip().lower() != "superlative":
         return phrase, negated, 1
     match = _ORDINAL_RE.match(phrase.lower())
     if match is None:
         return phrase, negated, 1
     if match["rest"] is None:
-        raise DSLError(f"the ordinal {phrase!r} needs a superlative after it, as in '{phrase} leftmost'")
+        raise DSLError(f"the ordinal {excerpt(phrase)} needs a superlative after it, as in '{phrase} leftmost'")
     rank = _ORDINALS.index(match["word"]) + 1 if match["word"] else int(match["num"])
     return phrase[len(phrase) - len(match["rest"]) :], negated, rank
 
@@ -171,7 +172,7 @@ def _resolve_bare_mentions(
         options = with_attrs[(node.key[0], node.key[1])]
         if len(options) > 1:
             written = " or ".join(sorted(_fmt_node(n) for n in options))
-            raise DSLError(f"{node.name!r} without attributes could be {written}; write its attributes")
+            raise DSLError(f"{excerpt(node.name)} without attributes could be {written}; write its attributes")
         return next(iter(options))
 
     edges = []
@@ -195,7 +196,7 @@ def _view_node(text: str | None, line: str) -> QueryNode | None:
         return None
     match = _NODE_RE.match(text)
     if match is None:
-        raise DSLError(f"expected '{VIEW_FORM}', got {line!r}{_attribute_hint(line)}")
+        raise DSLError(f"expected '{VIEW_FORM}', got {excerpt(line)}{_attribute_hint(line)}")
     return _node(match, "node")
 
 
@@ -210,7 +211,7 @@ def _node(match: re.Match[str], group: str) -> QueryNode | None:
         return None
     attrs = match[f"{group}_attrs"]
     if attrs is not None and not attrs.strip():
-        raise DSLError(f"{match[group].strip()!r} has empty parentheses; list its attributes ('{NODE_FORM}')")
+        raise DSLError(f"{excerpt(match[group].strip())} has empty parentheses; list its attributes ('{NODE_FORM}')")
     return QueryNode(match[group], match[f"{group}_type"] or "object", tuple(attrs.split(",")) if attrs else ())
 
 

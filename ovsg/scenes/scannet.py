@@ -35,9 +35,16 @@ def default_data_root() -> Path:
 
 @lru_cache(maxsize=4)
 def _read_scans(objects_file: Path) -> dict[str, dict[str, Any]]:
-    with gzip.open(objects_file, "rt", encoding="utf-8") as f:
-        scans = (json.loads(line) for line in f if line.strip())
-        return {scan["scene_id"]: scan for scan in scans}
+    try:
+        with gzip.open(objects_file, "rt", encoding="utf-8") as f:
+            scans = (json.loads(line) for line in f if line.strip())
+            return {scan["scene_id"]: scan for scan in scans}
+    except (OSError, EOFError, UnicodeDecodeError, ValueError, KeyError, TypeError) as err:
+        problem = "its scans have no scene_id" if isinstance(err, (KeyError, TypeError)) else str(err)
+        raise ValueError(
+            f"{objects_file} is not a ScanNet objects file (gzipped JSON lines, one scan each: {problem}); "
+            "pass --data-root / OVSG_DATA_ROOT / --scenes the folder that holds scannet/objects.jsonl.gz"
+        ) from None
 
 
 class ScanNetScenes:

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import json
 import math
+import re
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
@@ -17,6 +18,7 @@ import numpy as np
 from ovsg.graph.box import box_from_center_size, box_from_min_max, box_from_position, box_problem
 from ovsg.graph.scene_graph import Node, Relation
 from ovsg.graph.types import NODE_TYPES, node_type, relation_type
+from ovsg.quoting import excerpt
 from ovsg.scenes.spec import SceneSpec
 
 FORMAT = "ovsg-scene"
@@ -32,6 +34,17 @@ _FIELDS = {
 }
 _RELATION_FIELDS = ({"subject", "predicate", "object"}, {"type"})
 
+# Limits (docs/scene_format.md, "Limits"): what a scene file may hold before it is refused unread.
+#: Largest scene file read (bytes); a 10,000-object scene with 512-d features is about 60 MB.
+MAX_FILE_BYTES = 256 * 2**20
+#: Deepest nesting of arrays and objects; the format itself needs 4 (top, objects, entry, box, min).
+MAX_DEPTH = 32
+#: Largest absolute coordinate or box size, in metres (100 km: a city block is 0.1 km).
+MAX_COORDINATE = 1e5
+#: Longest label, name, id or predicate, in characters.
+MAX_TEXT_LENGTH = 200
+_JSON_STRING = re.compile(r'"(?:[^"\\]|\\.)*"')
+
 
 class SceneFileError(ValueError):
     """A scene file that cannot be loaded; the message names file, entry and problem."""
@@ -40,13 +53,36 @@ class SceneFileError(ValueError):
 def load_scene_file(path: str | Path) -> SceneSpec:
     """Read and validate a scene file."""
     path = Path(path)
+    if path.is_dir():
+        raise SceneFileError(f"{path} is a folder; pass a scene JSON file (docs/scene_format.md)")
     if not path.is_file():
         raise FileNotFoundError(f"scene file {str(path)!r} does not exist")
+    size = path.stat().st_size
+    if size > MAX_FILE_BYTES:
+        raise SceneFileError(f"{path}: {size:,} bytes; a scene file holds at most {MAX_FILE_BYTES:,}")
     try:
-        data = json.loads(path.read_text(encoding="utf-8"))
-    except (json.JSONDecodeError, UnicodeDecodeError) as err:
+        text = path.read_text(encoding="utf-8")
+    except UnicodeDecodeError as err:
         raise SceneFileError(f"{path}: not valid JSON ({err})") from None
-    return parse_scene(data, source=str(path))
+    return parse_scene(decode_json(text, str(path)), source=str(path))
+
+
+def decode_json(text: str, source: str) -> Any:
+    """``json.loads`` that refuses nesting deeper than ``MAX_DEPTH`` before decoding (no RecursionError)."""
+    depth = nesting_depth(text)
+    if depth > MAX_DEPTH:
+        raise SceneFileError(f"{source}: nested {depth:,} levels deep; a scene file nests at most {MAX_DEPTH}")
+    try:
+        return json.loads(text)
+    except json.JSONDecodeError as err:
+        raise SceneFileError(f"{source}: not valid JSON ({err})") from None
+
+
+def nesting_depth(text: str) -> int:
+    """The deepest nesting of JSON arrays and objects in ``text`` (brackets inside strings do not count)."""
+    bare = np.frombuffer(_JSON_STRING.sub('""', text).encode("utf-8"), dtype=np.uint8)
+    step = np.isin(bare, (ord("["), ord("{"))).astype(np.int64) - np.isin(bare, (ord("]"), ord("}")))
+    return int(np.cumsum(step).max(initial=0))
 
 
 def parse_scene(data: Any, source: str = "<scene>") -> SceneSpec:
@@ -56,10 +92,10 @@ def parse_scene(data: Any, source: str = "<scene>") -> SceneSpec:
         fail("top level", "must be a JSON object")
     _check_fields(data, set(), _TOP_FIELDS, fail, "top level")
     if data.get("format", FORMAT) != FORMAT:
-        fail("top level", f"'format' is {data['format']!r}, expected {FORMAT!r}")
+        fail("top level", f"'format' is {excerpt(data['format'])}, expected {FORMAT!r}")
     version = data.get("version", VERSION)
     if type(version) is not int or version != VERSION:
-        fail("top level", f"'version' is {data['version']!r}; this ovsg reads version {VERSION}")
+        fail("top level", f"'version' is {excerpt(data['version'])}; this ovsg reads version {VERSION}")
 
     nodes: list[Node] = []
     seen: dict[str, str] = {}
@@ -101,13 +137,16 @@ def parse_scene(data: Any, source: str = "<scene>") -> SceneSpec:
 def _parse_node(section: str, entry: dict[str, Any], fail: Callable[[str], None]) -> Node:
     node_id = entry["id"]
     if isinstance(node_id, bool) or not isinstance(node_id, (int, str)) or node_id == "":
-        fail(f"'id' must be an integer or a non-empty string, got {node_id!r}")
+        fail(f"'id' must be an integer or a non-empty string, got {excerpt(node_id)}")
+    _check_length(node_id, "id", fail)
     text = entry["label"] if section == "objects" else entry["name"]
+    what = "label" if section == "objects" else "name"
     if not isinstance(text, str) or not text.strip():
-        fail(f"{'label' if section == 'objects' else 'name'} must be a non-empty string")
+        fail(f"{what} must be a non-empty string")
+    _check_length(text, what, fail)
     if section == "nodes":
         if not isinstance(entry["type"], str) or entry["type"] not in NODE_TYPES:
-            fail(f"unknown node type {entry['type']!r}; registered types: {', '.join(NODE_TYPES.names())}")
+            fail(f"unknown node type {excerpt(entry['type'])}; registered types: {', '.join(NODE_TYPES.names())}")
         type_name = node_type(entry["type"]).name
     else:
         type_name = {"objects": "object", "agents": "agent", "regions": "region"}[section]
@@ -115,7 +154,9 @@ def _parse_node(section: str, entry: dict[str, Any], fail: Callable[[str], None]
     if "box" in entry:
         box = _parse_box(entry["box"], fail)
     elif "position" in entry:
-        box = box_from_position(_vector(entry["position"], 3, "position", fail))
+        position = _vector(entry["position"], 3, "position", fail)
+        _check_range(np.asarray(position), "position", fail)
+        box = box_from_position(position)
     else:
         fail("needs a 'box'" + (" or a 'position'" if section == "agents" else ""))
     feature = None
@@ -143,6 +184,7 @@ def _parse_box(box: Any, fail: Callable[[str], None]) -> np.ndarray:
     if not isinstance(box, dict):
         fail("'box' must be an object with min/max or center/size")
     keys = set(box)
+    arr = np.zeros(6)
     if keys == {"min", "max"}:
         arr = box_from_min_max(_vector(box["min"], 3, "box min", fail), _vector(box["max"], 3, "box max", fail))
     elif keys == {"center", "size"}:
@@ -152,6 +194,7 @@ def _parse_box(box: Any, fail: Callable[[str], None]) -> np.ndarray:
         arr = box_from_center_size(_vector(box["center"], 3, "box center", fail), size)
     else:
         fail(f"'box' must have exactly min+max or center+size, got {sorted(keys & _BOX_FIELDS) or sorted(keys)}")
+    _check_range(arr, "box", fail)
     problem = box_problem(arr)
     if problem:
         fail(problem)
@@ -162,23 +205,24 @@ def _parse_relation(entry: dict[str, Any], ids: dict[str, str], fail: Callable[[
     predicate = entry["predicate"]
     if not isinstance(predicate, str) or not predicate.strip():
         fail("'predicate' must be a non-empty string")
+    _check_length(predicate, "predicate", fail)
     type_name = entry.get("type", "abstract")
     try:
         rtype = relation_type(type_name)
     except ValueError as err:
         fail(str(err))
     if rtype.encoder == "pose":
-        fail(f"type {type_name!r}: spatial relations come from the boxes; state only abstract ones")
+        fail(f"type {excerpt(type_name)}: spatial relations come from the boxes; state only abstract ones")
     ends = []
     for end in ("subject", "object"):
         ref = entry[end]
         if isinstance(ref, bool) or not isinstance(ref, (int, str)):
-            fail(f"'{end}' must be a node id, got {ref!r}")
+            fail(f"'{end}' must be a node id, got {excerpt(ref)}")
         if str(ref) not in ids:
-            fail(f"'{end}' is {ref!r}, which is not the id of any node in this file")
+            fail(f"'{end}' is {excerpt(ref)}, which is not the id of any node in this file")
         ends.append(str(ref))
     if ends[0] == ends[1]:
-        fail(f"relates node {entry['subject']!r} to itself")
+        fail(f"relates node {excerpt(entry['subject'])} to itself")
     return Relation(subject=ends[0], predicate=predicate.strip(), object=ends[1], type=rtype.name)
 
 
@@ -186,12 +230,23 @@ def _parse_relation(entry: dict[str, Any], ids: dict[str, str], fail: Callable[[
 def _vector(value: Any, length: int | None, what: str, fail: Callable[[str], None]) -> list[float]:
     if not isinstance(value, list) or (length is not None and len(value) != length) or not value:
         want = f"{length} numbers" if length else "a non-empty list of numbers"
-        fail(f"{what} must be {want}, got {value!r}")
+        fail(f"{what} must be {want}, got {excerpt(value)}")
     if not all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in value):
-        fail(f"{what} must contain only numbers, got {value!r}")
+        fail(f"{what} must contain only numbers, got {excerpt(value)}")
     if not all(math.isfinite(v) for v in value):
         fail(f"{what} has a NaN or infinite value")
     return [float(v) for v in value]
+
+
+def _check_range(values: np.ndarray, what: str, fail: Callable[[str], None]) -> None:
+    """Coordinates and extents beyond ``MAX_COORDINATE`` are refused: they overflow the geometry downstream."""
+    if np.any(np.abs(values) > MAX_COORDINATE):
+        fail(f"{what} has a coordinate beyond {MAX_COORDINATE:g} m (ovsg scenes are in metres; docs/scene_format.md)")
+
+
+def _check_length(value: Any, what: str, fail: Callable[[str], None]) -> None:
+    if isinstance(value, str) and len(value) > MAX_TEXT_LENGTH:
+        fail(f"{what} {excerpt(value)} is longer than {MAX_TEXT_LENGTH} characters")
 
 
 def _check_fields(

@@ -26,7 +26,14 @@ NEAR_WORDS = set(_TABLES.take("near_words", list[str]))
 #: Words that carry no relation of their own.
 FILLER = set(_TABLES.take("filler", list[str]))
 _TABLES.close()
+#: Every word that names a relation (direction, vertical or containment, nearness).
+RELATION_WORDS = frozenset(DIRECTION_WORDS) | frozenset(VERTICAL_WORDS) | frozenset(NEAR_WORDS)
 _WORD = re.compile(r"[a-z]+")
+
+
+def phrase_words(phrase: str) -> list[str]:
+    """The words of a spatial phrase, lower case (what both spatial scorers read)."""
+    return _WORD.findall(phrase.lower())
 
 
 class UnknownPhraseError(ValueError):
@@ -36,7 +43,7 @@ class UnknownPhraseError(ValueError):
 @lru_cache(maxsize=4096)
 def base_relations_of(phrase: str) -> tuple[str, ...]:
     """The base relations a phrase asserts, sorted; e.g. "at the left front corner of" -> (front, left)."""
-    words = _WORD.findall(phrase.lower())
+    words = phrase_words(phrase)
     direction = {DIRECTION_WORDS[w] for w in words if w in DIRECTION_WORDS}
     if "on" in words and "top" in words:
         vertical = {"on"}

@@ -18,8 +18,10 @@ from typing import Any
 import numpy as np
 
 from ovsg.encoders.base import TextEncoder, create_encoder
+from ovsg.quoting import excerpt
 from ovsg.resources import PACKAGED_CHECKPOINTS
-from ovsg.spatial.phrases import load_phrase_table
+from ovsg.spatial.keywords import FILLER, RELATION_WORDS, UnknownPhraseError, phrase_words
+from ovsg.spatial.phrases import TRAIN_TABLE, load_phrase_table
 from ovsg.spatial.scorer import SPATIAL_SCORERS, SpatialScorer, is_comparative
 
 log = logging.getLogger(__name__)
@@ -65,9 +67,10 @@ class SRPScorer(SpatialScorer):
         if "name" not in spec:
             raise ValueError(f"checkpoint {weights}: its card names no text_encoder")
         options = {**spec.get("options", {}), **(encoder_options or {})}
+        model = load(weights)  # before the encoder: a broken weights file fails in a second, not after it loads
         encoder = create_encoder(spec["name"], **{k: str(v) for k, v in options.items()})
         check_card(card, encoder, weights)
-        self._setup(load(weights), encoder, card, weights, threads)
+        self._setup(model, encoder, card, weights, threads)
 
     @classmethod
     def from_model(
@@ -89,6 +92,9 @@ class SRPScorer(SpatialScorer):
         self.checkpoint = checkpoint
         self.threads = threads
         self._text_cache: dict[str, Any] = {}
+        table = load_phrase_table((card.get("phrase_table") or {}).get("name", TRAIN_TABLE))
+        #: the words of its training phrases and of the keyword tables: what ``check_phrase`` trusts
+        self._trained_words = frozenset(w for p in table.texts() for w in phrase_words(p)) | RELATION_WORDS | FILLER
 
     @contextmanager
     def _torch(self) -> Iterator[Any]:
@@ -107,9 +113,23 @@ class SRPScorer(SpatialScorer):
 
     # ------------------------------------------------------------------ SpatialScorer
     def check_phrase(self, phrase: str) -> None:
-        """Any wording is welcome; only an empty phrase is refused."""
+        """Refuse (``UnknownPhraseError``) a phrase the SRP cannot read, as the rule scorer does.
+
+        Free wording is welcome, within what the model can know: the phrase must hold a relation
+        word it was trained on (its phrase table's words and the keyword tables', fillers aside),
+        and each other word must be whole in its text encoder's vocabulary ("suspended over": yes;
+        "flibbers": no relation word, and pieced together from fragments).
+        """
         if not canonical_phrase(phrase):
             raise ValueError("the SRP scorer needs a non-empty spatial phrase")
+        words = phrase_words(phrase)
+        unknown = [w for w in words if w not in self._trained_words and not self.encoder.knows_word(w)]
+        if unknown or not any(w in self._trained_words and w not in FILLER for w in words):
+            what = f"unknown word(s) {', '.join(map(repr, unknown))}" if unknown else "no relation word it knows"
+            raise UnknownPhraseError(
+                f"the SRP scorer cannot read the spatial phrase {excerpt(phrase)} ({what}); it reads wordings of "
+                "left/right/front/behind, on/in/above/under and near, e.g. 'to the left of', 'on top of'"
+            )
 
     def score(self, phrase: str, subject: np.ndarray, anchor: np.ndarray) -> np.ndarray:
         """Likelihood in [0, 1] that ``phrase`` describes each pair.
