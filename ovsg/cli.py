@@ -22,6 +22,7 @@ from ovsg.grounding.config import (
     add_spatial_scorer_argument,
 )
 from ovsg.parsing import PARSERS, SceneVocabulary, parse_query, parse_query_with_report
+from ovsg.quoting import excerpt
 
 log = logging.getLogger("ovsg")
 #: ``ovsg eval NAME``: each module has ``add_arguments(parser)`` and ``run(args) -> int`` and imports lazily.
@@ -82,6 +83,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     show = sub.add_parser("show", parents=[common], help="summarise a scene")
     _add_scene_args(show)
+    show.add_argument("--objects", action="store_true", help="list every node: id, label, box (and colour)")
+    show.add_argument("--label", default=None, help="with --objects: only the nodes of this label or name")
     show.add_argument("--json", action="store_true")
 
     bench = sub.add_parser("bench", parents=[common], help="measure graph build and match latency")
@@ -173,6 +176,13 @@ def _ground(args: argparse.Namespace) -> int:
                 )
             )
             print(f"     {e['query']}  ->  {what}")
+        for ignored in r.explanation.get("ignored", []):
+            print(f"     ignored: {ignored}")
+    if results and results[0].tied:
+        print(
+            f"note: the best result ties with {_count(results[0].tied, 'other candidate')} at score "
+            f"{results[0].score:.4f}; their order is the scene's node order, not evidence"
+        )
     return 0
 
 
@@ -184,15 +194,16 @@ def _demo(args: argparse.Namespace) -> int:
     vocabulary = SceneVocabulary.from_graph(graph)
     baseline = ovsg.Grounder(graph, GroundingConfig(method="semantic"))
     method = ovsg.Grounder(graph, GroundingConfig(method=args.method))
-    print(f"scene: {graph.name} ({len(graph)} nodes); `ovsg show demo` lists them")
+    print(f"scene: {graph.name} ({_count(len(graph), 'node')}); `ovsg show demo --objects` lists them")
     for line in DEMO_QUERIES.read_text().splitlines():
         if not line.strip() or line.startswith("#"):
             continue
         query = parse_query(line, "offline", vocabulary)
-        ranked, best = baseline.ground(query, top_k=len(graph)), method.ground(query, top_k=1)[0]
-        tied = sum(1 for r in ranked if abs(r.score - ranked[0].score) < 1e-9)
+        first, best = baseline.ground(query, top_k=1)[0], method.ground(query, top_k=1)[0]
         print(f"\n{line!r}\n  query graph: " + ovsg.format_dsl(query).replace("\n", "; "))
-        print(f"  semantic baseline: {tied} objects tie at score {ranked[0].score:.3f} (no context used)")
+        print(
+            f"  semantic baseline: {_count(first.tied + 1, 'object')} tie at score {first.score:.3f} (no context used)"
+        )
         print(f"  {args.method:<17}: {best.node.text} (id {best.node.id}), score {best.score:.3f}")
         for e in best.explanation["edges"]:
             m = e["matched"]
@@ -226,11 +237,20 @@ def _parse(args: argparse.Namespace) -> int:
 def _show(args: argparse.Namespace) -> int:
     import ovsg
 
-    summary = ovsg.load_scene_spec(args.scene, data_root=args.data_root).summary()
+    if args.label is not None and not args.objects:
+        raise ValueError("--label selects what --objects lists; add --objects")
+    spec = ovsg.load_scene_spec(args.scene, data_root=args.data_root)
+    summary = spec.summary()
+    if args.objects:
+        summary["objects"] = spec.listing(args.label)
+        if args.label is not None and not summary["objects"]:
+            raise ValueError(
+                f"no node of scene {spec.name!r} is labelled {excerpt(args.label)}; `ovsg show` lists them"
+            )
     if args.json:
         print(json.dumps(summary, indent=2))
         return 0
-    print(f"scene {summary['name']}: {summary['nodes']} nodes")
+    print(f"scene {summary['name']}: {_count(summary['nodes'], 'node')}")
     by_type: dict[str, dict[str, int]] = summary["by_type"]  # type: ignore[assignment]
     for type_name, labels in by_type.items():
         print(
@@ -241,6 +261,12 @@ def _show(args: argparse.Namespace) -> int:
     print(f"  relations ({len(relations)}):")
     for rel in relations:
         print(f"    {rel}")
+    for row in summary.get("objects", []):
+        color = f"  colour {_fmt(row['color'], 0)}" if "color" in row else ""
+        print(
+            f"  id {row['id']}  {row['type']} {row['label']!r}  "
+            f"box min {_fmt(row['box']['min'])} max {_fmt(row['box']['max'])}{color}"
+        )
     return 0
 
 
@@ -267,8 +293,13 @@ def _bench(args: argparse.Namespace) -> int:
     return 0
 
 
-def _fmt(v: Any) -> str:
-    return "[" + ", ".join(f"{x:.2f}" for x in v) + "]"
+def _fmt(v: Any, digits: int = 2) -> str:
+    return "[" + ", ".join(f"{x:.{digits}f}" for x in v) + "]"
+
+
+def _count(n: int, noun: str) -> str:
+    """ "1 node", "2 nodes"."""
+    return f"{n} {noun}" if n == 1 else f"{n} {noun}s"
 
 
 if __name__ == "__main__":

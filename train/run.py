@@ -20,6 +20,7 @@ import platform
 import subprocess
 import sys
 import time
+import warnings
 from collections.abc import Callable, Sequence
 from dataclasses import MISSING, asdict, dataclass, field, fields, make_dataclass
 from pathlib import Path
@@ -215,6 +216,28 @@ def start_run(cfg: DictConfig) -> str:
     return sha
 
 
+class _NoTips(logging.Filter):
+    """Drops Lightning's advertisements ("💡 Tip: ... try installing litlogger")."""
+
+    def filter(self, record: logging.LogRecord) -> bool:
+        return not str(record.msg).startswith("💡 Tip")
+
+
+def quiet_lightning() -> None:
+    """One copy of each Lightning log line, no tips: its own console handlers go (Hydra's root handler prints).
+
+    Lightning adds a console handler to its loggers when it is imported before logging is set up,
+    so every INFO line came twice, once through it and once through Hydra's.
+    """
+    for name in ("lightning", "lightning.pytorch", "lightning.fabric"):
+        logger = logging.getLogger(name)
+        for handler in [h for h in logger.handlers if type(h) is logging.StreamHandler]:
+            logger.removeHandler(handler)
+        logger.propagate = True
+        logging.getLogger(f"{name}.utilities.rank_zero").addFilter(_NoTips())
+    warnings.filterwarnings("ignore", message=r"`isinstance\(treespec, LeafSpec\)` is deprecated")
+
+
 def fit_and_export(cfg: DictConfig, prepare: Callable[[DictConfig], Job]) -> dict[str, Any]:
     """Seed, prepare the task's job, fit, finish, write the card and export; returns the metrics (also in the card)."""
     import lightning as L
@@ -225,6 +248,7 @@ def fit_and_export(cfg: DictConfig, prepare: Callable[[DictConfig], Job]) -> dic
     from ovsg.models import export
 
     started = time.perf_counter()
+    quiet_lightning()
     sha = start_run(cfg)
     job = prepare(cfg)
     callbacks = [instantiate(c) for c in (cfg.get("callbacks") or {}).values() if c is not None]

@@ -13,8 +13,9 @@ import json
 import logging
 import time
 from collections import defaultdict
-from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
+from collections.abc import Callable, Iterator, Sequence
+from contextlib import contextmanager
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -43,7 +44,18 @@ def add_common_arguments(parser: argparse.ArgumentParser, default_frame: str) ->
     add_spatial_scorer_argument(parser)
     parser.add_argument("--frame", default=default_frame, choices=("world", "anchor"), help="frame of left/right/front")
     add_ablate_argument(parser)
-    parser.add_argument("--limit", type=int, default=None, help="evaluate only the first N utterances")
+    take = parser.add_mutually_exclusive_group()
+    take.add_argument(
+        "--limit", type=int, default=None, help="only the first N utterances in file order (not a sample: see --sample)"
+    )
+    take.add_argument(
+        "--sample",
+        type=int,
+        default=None,
+        metavar="N",
+        help="a stratified random sample of N utterances (strata: the breakdown's tags, e.g. reference type)",
+    )
+    parser.add_argument("--seed", type=int, default=0, help="seed of --sample")
     parser.add_argument(
         "--predictions",
         default=None,
@@ -100,6 +112,8 @@ class Prediction:
     error: str | None = None
     #: What the parser could not read: its message when it read nothing, else what its ``ParsedQuery`` reports.
     unread: tuple[str, ...] = ()
+    #: The warnings logged while this item was parsed and grounded (collected, not printed; ``-v`` prints them).
+    warnings: tuple[str, ...] = ()
 
     @property
     def correct(self) -> bool:
@@ -117,6 +131,7 @@ class Prediction:
             "true_id": self.item.target_id,
             "correct": self.correct,
             "error": self.error,
+            "warnings": list(self.warnings),
         }
 
 
@@ -126,8 +141,13 @@ def predict(
     data_root: str | Path | None,
     config: GroundingConfig,
     show_progress_bar: bool | None = None,
+    show_warnings: bool = False,
 ) -> list[Prediction]:
-    """One prediction per item, scene by scene (each scan loaded and encoded once), in scene-group order."""
+    """One prediction per item, scene by scene (each scan loaded and encoded once), in scene-group order.
+
+    Warnings are collected into each prediction rather than printed into the progress bar;
+    ``show_warnings`` also prints them, above the bar.
+    """
     if not items:
         raise ValueError("no utterances to evaluate")
     from tqdm import tqdm
@@ -141,15 +161,46 @@ def predict(
     if missing:
         raise ValueError(f"{len(missing)} scene(s) of the utterances are not in {scans.objects_file}: {missing[:5]}")
     predictions = []
-    bar = tqdm(total=len(items), unit="utt", disable=show_progress_bar is False, mininterval=1.0)
-    for scene_id, scene_items in by_scene.items():
-        graph = scans.load(scene_id).build(encoders)
-        grounder = Grounder(graph, config)
-        for item in scene_items:
-            predictions.append(predict_item(item, graph, grounder, build_graph))
-            bar.update()
-    bar.close()
+    with collected_warnings(show_warnings) as collector:
+        bar = tqdm(total=len(items), unit="utt", disable=show_progress_bar is False, mininterval=1.0)
+        for scene_id, scene_items in by_scene.items():
+            graph = scans.load(scene_id).build(encoders)
+            grounder = Grounder(graph, config)
+            for item in scene_items:
+                collector.messages.clear()
+                prediction = predict_item(item, graph, grounder, build_graph)
+                predictions.append(replace(prediction, warnings=tuple(collector.messages)))
+                bar.update()
+        bar.close()
     return predictions
+
+
+class _WarningCollector(logging.Handler):
+    """Keeps the messages of the warnings logged while it is attached."""
+
+    def __init__(self) -> None:
+        super().__init__(logging.WARNING)
+        self.messages: list[str] = []
+
+    def emit(self, record: logging.LogRecord) -> None:
+        self.messages.append(record.getMessage())
+
+
+@contextmanager
+def collected_warnings(show: bool) -> Iterator[_WarningCollector]:
+    """Collect the ``ovsg`` loggers' warnings while the block runs; printed too (through tqdm) when ``show``."""
+    from tqdm.contrib.logging import logging_redirect_tqdm
+
+    logger = logging.getLogger("ovsg")
+    collector, propagate = _WarningCollector(), logger.propagate
+    logger.addHandler(collector)
+    logger.propagate = show
+    try:
+        with logging_redirect_tqdm():
+            yield collector
+    finally:
+        logger.removeHandler(collector)
+        logger.propagate = propagate
 
 
 def predict_item(item: GroundingItem, graph: Any, grounder: Grounder, build_graph: GraphBuilder) -> Prediction:
@@ -178,6 +229,8 @@ def summarize(predictions: Sequence[Prediction], method: str, seconds: float) ->
         "accuracy": round(100.0 * sum(p.correct for p in predictions) / len(predictions), 2),
         "n": len(predictions),
         "failed_to_parse": sum(p.error is not None for p in predictions),
+        "warnings": sum(len(p.warnings) for p in predictions),
+        "items_with_warnings": sum(bool(p.warnings) for p in predictions),
         "breakdown": {
             tag: {v: {"accuracy": round(100.0 * h / n, 2), "n": n} for v, (h, n) in sorted(values.items())}
             for tag, values in hits.items()
@@ -197,14 +250,54 @@ def run_benchmark(
     config = GroundingConfig(
         method=args.method, frame=args.frame, spatial_scorer=args.spatial_scorer, ablate=tuple(args.ablate)
     )
+    items, selection = select_items(items, args)
     start = time.perf_counter()
-    predictions = predict(items, build_graph, args.scenes, config)
+    predictions = predict(items, build_graph, args.scenes, config, show_warnings=args.verbose)
     report = summarize(predictions, config.method, time.perf_counter() - start)
     report["parser"] = parser_label
+    report["selection"] = selection
     if out is not None:
         write_predictions(out, predictions)
     print(json.dumps(report, indent=2) if args.json else format_report(title, report))
     return 0
+
+
+def select_items(items: Sequence[GroundingItem], args: argparse.Namespace) -> tuple[list[GroundingItem], str]:
+    """The items ``--limit`` (already applied by the reader) or ``--sample``/``--seed`` leave, and what was taken."""
+    for flag in ("limit", "sample"):
+        value = getattr(args, flag, None)
+        if value is not None and value < 1:
+            raise ValueError(f"--{flag} must be >= 1, got {value}")
+    if getattr(args, "sample", None) is not None:
+        sample = stratified_sample(items, args.sample, args.seed)
+        strata = ", ".join(sorted({t for item in items for t in item.tags})) or "none"
+        return sample, f"stratified sample of {len(sample)} of {len(items)} (seed {args.seed}; strata: {strata})"
+    if getattr(args, "limit", None) is not None:
+        return list(items), f"the first {len(items)} in file order (--limit; not a sample)"
+    return list(items), f"all {len(items)}"
+
+
+def stratified_sample(items: Sequence[GroundingItem], n: int, seed: int) -> list[GroundingItem]:
+    """``n`` items drawn without replacement, each stratum (the items' tag values) in proportion, in file order.
+
+    Strata get ``n * share`` items rounded by largest remainder, so a breakdown keeps its mix
+    (Sr3D's first rows are all one reference type).
+    """
+    import numpy as np
+
+    if n >= len(items):
+        return list(items)
+    strata: dict[tuple[tuple[str, str], ...], list[int]] = defaultdict(list)
+    for i, item in enumerate(items):
+        strata[tuple(sorted(item.tags.items()))].append(i)
+    keys = sorted(strata)
+    quota = np.array([n * len(strata[k]) / len(items) for k in keys])
+    take = np.floor(quota).astype(int)
+    for j in np.argsort(-(quota - take), kind="stable")[: n - int(take.sum())]:
+        take[j] += 1
+    rng = np.random.default_rng(seed)
+    chosen = [int(i) for k, t in zip(keys, take) for i in rng.choice(strata[k], size=t, replace=False)]
+    return [items[i] for i in sorted(chosen)]
 
 
 def write_predictions(path: Path, predictions: Sequence[Prediction]) -> None:
@@ -217,6 +310,13 @@ def write_predictions(path: Path, predictions: Sequence[Prediction]) -> None:
 def format_report(title: str, report: dict[str, Any]) -> str:
     """A readable table of ``summarize``'s report."""
     lines = [f"{title}: accuracy {report['accuracy']:.2f}% of {report['n']} ({report['failed_to_parse']} not parsed)"]
+    if "selection" in report:
+        lines.append(f"  utterances: {report['selection']}")
+    if report.get("warnings"):
+        lines.append(
+            f"  {report['warnings']} warnings on {report['items_with_warnings']} utterances "
+            "(--predictions keeps them per utterance; -v prints them)"
+        )
     for tag, values in report["breakdown"].items():
         lines.append(f"  by {tag}:")
         lines += [f"    {v:<16}{r['accuracy']:>7.2f}%  (n={r['n']})" for v, r in values.items()]

@@ -16,7 +16,7 @@ false gets the same distance 1, and far-off pairs tie instead of ranking.
 from __future__ import annotations
 
 import logging
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
@@ -28,7 +28,8 @@ from ovsg.graph.predicates import canonical_predicate
 from ovsg.graph.scene_graph import Node, SceneGraph
 from ovsg.graph.types import relation_type
 from ovsg.grounding.config import GroundingConfig
-from ovsg.query.dsl import format_edge, parse_dsl
+from ovsg.grounding.reading import read_query
+from ovsg.query.dsl import format_edge
 from ovsg.query.graph import Neighbour, QueryGraph, QueryNode, Viewpoint
 from ovsg.quoting import excerpt
 from ovsg.scorers import SCORERS, EdgePairs, MatchTable, ScoredCandidates
@@ -47,6 +48,8 @@ WEAK_MATCH_DISTANCE = 0.5
 KIND_MISMATCH_DISTANCE = 0.4
 #: Two single words match within this distance ("mug" and "cup" do; "drop" and "kitchen" do not).
 WORD_MATCH_DISTANCE = 0.5
+#: Scores within this relative difference tie (identical objects score alike to the last bits, not always exactly).
+TIE_TOLERANCE = 1e-9
 #: "between": nearest anchors of each name paired per candidate (BETWEEN_K**2 triples at most).
 BETWEEN_K = 8
 #: "between" holds when more than this share of the target's footprint lies between the anchors ...
@@ -70,6 +73,8 @@ class GroundingResult:
     node: Node
     score: float
     explanation: dict[str, Any] = field(default_factory=dict)
+    #: How many other candidates have the same score: their order is the scene's node order, not evidence.
+    tied: int = 0
 
     def to_dict(self) -> dict[str, Any]:
         return {
@@ -77,6 +82,7 @@ class GroundingResult:
             "type": self.node.type,
             "label": self.node.text,
             "score": self.score,
+            "tied": self.tied,
             "box": {"min": self.node.box[:3].round(4).tolist(), "max": self.node.box[3:].round(4).tolist()},
             "explanation": self.explanation,
         }
@@ -98,14 +104,14 @@ class Grounder:
 
     # ----------------------------------------------------------------- public
     def ground(self, query: QueryGraph | str, top_k: int | None = None) -> list[GroundingResult]:
-        """Ranked scene nodes for a query (a ``QueryGraph`` or DSL text), best first."""
-        graph = parse_dsl(query) if isinstance(query, str) else query
+        """Ranked scene nodes for a query (a ``QueryGraph``, English, or DSL with a ``target @`` line), best first."""
+        graph = read_query(query, self.graph)
         _warn_unscored(graph)
         star = graph.star()
         table = self.match_table(star)
         scored, order = self.rank(table)
         k = top_k or self.config.top_k
-        return [self._result(star, table, scored, int(i)) for i in order[:k]]
+        return with_ties([self._result(star, table, scored, int(i)) for i in order[:k]], scored.scores)
 
     def rank(self, table: MatchTable) -> tuple[ScoredCandidates, np.ndarray]:
         """Score a match table; the order of its candidates, best first (score, then name match, then index).
@@ -452,6 +458,17 @@ def _unmatched_words(words: list[str], others: list[str], encoder: TextEncoder) 
         return list(words)
     close = (1.0 - encoder.encode(words) @ encoder.encode(others).T).min(axis=1) <= WORD_MATCH_DISTANCE  # (W,)
     return [w for w, ok in zip(words, close) if not ok]
+
+
+def with_ties(results: list[GroundingResult], scores: np.ndarray) -> list[GroundingResult]:
+    """Each result with the number of other candidates whose score equals its own (``tied``).
+
+    Shapes:
+        scores: (C,) the scores of every candidate, not only the results returned.
+    """
+    return [
+        replace(r, tied=int(np.sum(np.isclose(scores, r.score, rtol=TIE_TOLERANCE, atol=0.0))) - 1) for r in results
+    ]
 
 
 def _warn_unscored(graph: QueryGraph) -> None:

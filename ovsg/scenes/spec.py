@@ -24,6 +24,28 @@ class SceneSpec:
     def build(self, encoders: EncoderSet) -> SceneGraph:
         return SceneGraph(self.nodes, self.relations, encoders, name=self.name)
 
+    def listing(self, label: str | None = None) -> list[dict[str, object]]:
+        """Every node (or those whose label or name is ``label``, any case) with id, type, label and box.
+
+        ``color`` ([r, g, b], 0-255) is added where the scene gives one. Needs no encoder.
+        """
+        wanted = None if label is None else " ".join(label.lower().split())
+        rows: list[dict[str, object]] = []
+        for n in self.nodes:
+            if wanted is not None and " ".join(n.text.lower().split()) != wanted:
+                continue
+            row: dict[str, object] = {
+                "id": n.id,
+                "type": node_type(n.type).name,
+                "label": n.text,
+                "box": {"min": [round(float(v), 4) for v in n.box[:3]], "max": [round(float(v), 4) for v in n.box[3:]]},
+            }
+            color = getattr(n, "color", None)
+            if color is not None:
+                row["color"] = [round(float(v), 1) for v in color]
+            rows.append(row)
+        return rows
+
     def summary(self) -> dict[str, object]:
         """Counts by type and label and the stated relations, for ``ovsg show`` (needs no encoder)."""
         by_type: dict[str, Counter[str]] = {}

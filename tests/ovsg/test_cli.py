@@ -22,7 +22,7 @@ def test_ground_json(capsys, encoders):
     assert doc["graph"].splitlines()[0] == "target @ cup {object}"
     assert [r["id"] for r in doc["results"]][:1] == [3]
     first = doc["results"][0]
-    assert set(first) == {"id", "type", "label", "score", "box", "explanation"}
+    assert set(first) == {"id", "type", "label", "score", "tied", "box", "explanation"}
     assert first["box"]["min"] == [2.3, 2.05, 0.75]
     assert doc["results"][0]["score"] >= doc["results"][1]["score"]
 
