@@ -17,3 +17,9 @@ def excerpt(value: object, limit: int = QUOTE_LIMIT) -> str:
         return shown
     size = f"{len(value):,} characters" if isinstance(value, str) else f"{len(shown):,} characters written out"
     return f"{shown[: limit - 3]}... ({size})"
+
+
+def clip(text: str, limit: int = 2 * QUOTE_LIMIT) -> str:
+    """``text`` on one line (line breaks and tabs as spaces), cut to ``limit`` characters: for composed lists."""
+    flat = " ".join(text.split())
+    return flat if len(flat) <= limit else flat[: limit - 3] + "..."

@@ -15,7 +15,6 @@ from ovsg.parsing.offline import OfflineParser, time_offline_parse
 from ovsg.parsing.vocabulary import SceneVocabulary
 from ovsg.query.dsl import parse_dsl
 from ovsg.query.graph import QueryGraph
-from ovsg.quoting import excerpt
 
 __all__ = [
     "PARSERS",
@@ -69,8 +68,8 @@ def parse_query_with_report(
     """``parse_query``, plus what of an English query the parser could not read (DSL is read whole or refused)."""
     if len(text) > MAX_QUERY_LENGTH:
         raise ValueError(
-            f"the query is {len(text):,} characters long; at most {MAX_QUERY_LENGTH:,} are read (it starts "
-            f"{excerpt(text, 40)})"
+            f"the query is {len(text):,} characters long; at most {MAX_QUERY_LENGTH:,} are read "
+            f"(it starts {text[:40]!r})"
         )
     if dsl is None:
         dsl = looks_like_dsl(text)

@@ -52,7 +52,7 @@ from ovsg.parsing import lexicon as lx
 from ovsg.parsing.base import PARSERS, ParsedQuery, QueryParser
 from ovsg.parsing.vocabulary import SceneVocabulary
 from ovsg.query.graph import QueryEdge, QueryGraph, QueryNode, Viewpoint
-from ovsg.quoting import excerpt
+from ovsg.quoting import clip, excerpt
 
 log = logging.getLogger(__name__)
 
@@ -158,7 +158,7 @@ def read_query(text: str, vocabulary: SceneVocabulary | None = None) -> ParsedQu
     while len(clean) > 1 and clean[0] == clean[-1] and clean[0] in "'\"":
         clean = clean[1:-1].strip()  # a query wrapped in quotes: "'the mug on the shelf'"
     if not re.search(r"[A-Za-z]", clean):
-        raise ValueError(f"the query {excerpt(text)} has no words; say what to find, e.g. 'the cup on the kitchen table'")
+        raise ValueError(f"the query {excerpt(text)} has no words; say what to find, e.g. 'the cup on the table'")
     tokens = _tokens(clean)
     vocabulary = vocabulary or SceneVocabulary()
     _check_known_words(text, tokens, vocabulary)
@@ -192,7 +192,7 @@ def _check_known_words(text: str, tokens: list[_Tok], vocabulary: SceneVocabular
     names = {w for name in vocabulary.agents | vocabulary.regions | vocabulary.objects for w in name.split()}
     alphabetic = [t for t in tokens if t.word[:1].isalpha()]
     if not any(t.word in words or t.lemma in words or t.word in names or t.title for t in alphabetic):
-        unknown = ", ".join(repr(t.text) for t in alphabetic[:5])
+        unknown = ", ".join(excerpt(t.text, 16) for t in alphabetic[:3])
         raise ValueError(
             f"could not read {excerpt(text)} as a query: no word of it ({unknown}) is English or a name in the scene; "
             "describe the thing to find, e.g. 'the red mug on the kitchen counter'"
@@ -246,7 +246,7 @@ class _Reader:
         content = [t.text for t in self.ignored if t.tag[:2] in {"NN", "JJ", "VB"}]
         unread = [*self.unread, *(f"word '{w}'" for w in content)]
         if unread:
-            log.warning("offline parser: could not read %s of %s", "; ".join(unread), excerpt(self.text))
+            log.warning("offline parser: could not read %s of %s", clip("; ".join(unread)), excerpt(self.text))
         return ParsedQuery(QueryGraph(self.target, tuple(self.edges), self.viewpoint), tuple(unread))
 
     def _fall_back(self) -> None:

@@ -40,11 +40,13 @@ def _read_scans(objects_file: Path) -> dict[str, dict[str, Any]]:
             scans = (json.loads(line) for line in f if line.strip())
             return {scan["scene_id"]: scan for scan in scans}
     except (OSError, EOFError, UnicodeDecodeError, ValueError, KeyError, TypeError) as err:
-        problem = "its scans have no scene_id" if isinstance(err, (KeyError, TypeError)) else str(err)
-        raise ValueError(
-            f"{objects_file} is not a ScanNet objects file (gzipped JSON lines, one scan each: {problem}); "
-            "pass --data-root / OVSG_DATA_ROOT / --scenes the folder that holds scannet/objects.jsonl.gz"
+        raise NotScanNetError(
+            "its scans have no scene_id" if isinstance(err, (KeyError, TypeError)) else str(err)
         ) from None
+
+
+class NotScanNetError(ValueError):
+    """A file read as the ScanNet objects file that is not one (its message: what went wrong reading it)."""
 
 
 class ScanNetScenes:
@@ -62,7 +64,13 @@ class ScanNetScenes:
                 f"ScanNet objects file {str(self.objects_file)!r} not found; pass --data-root "
                 "(or set OVSG_DATA_ROOT) to the folder that holds scannet/objects.jsonl.gz"
             )
-        self._scans = _read_scans(self.objects_file.resolve())
+        try:
+            self._scans = _read_scans(self.objects_file.resolve())
+        except NotScanNetError as err:
+            raise ValueError(
+                f"{self.objects_file} is not a ScanNet objects file (gzipped JSON lines, one scan each: {err}); "
+                "pass --data-root / OVSG_DATA_ROOT / --scenes the folder that holds scannet/objects.jsonl.gz"
+            ) from None
 
     def scene_ids(self) -> list[str]:
         return sorted(self._scans)
