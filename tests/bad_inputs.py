@@ -162,7 +162,8 @@ def main(argv: list[str]) -> int:
     made = table()
     if "--write" in argv:
         text = README.read_text(encoding="utf-8")
-        README.write_text(text.replace(readme_table(text), made), encoding="utf-8")
+        start, end = text.index(BEGIN) + len(BEGIN), text.index(END)
+        README.write_text(f"{text[:start]}\n{made}\n{text[end:]}", encoding="utf-8")
     else:
         print(made)
     return 0

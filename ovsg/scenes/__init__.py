@@ -5,7 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from ovsg.scenes.scannet import ScanNetScenes, default_data_root
-from ovsg.scenes.scene_file import SceneFileError, load_scene_file, parse_scene, scene_to_dict
+from ovsg.scenes.scene_file import SceneFileError, decode_json, load_scene_file, parse_scene, scene_to_dict
 from ovsg.scenes.spec import SceneSpec
 
 DEMO_SCENE = Path(__file__).resolve().parent.parent / "data" / "demo_scene.json"
@@ -18,6 +18,7 @@ __all__ = [
     "ScanNetScenes",
     "SceneFileError",
     "SceneSpec",
+    "decode_json",
     "default_data_root",
     "load_scene_file",
     "load_scene_spec",

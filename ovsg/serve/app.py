@@ -24,7 +24,7 @@ from starlette.requests import ClientDisconnect
 
 from ovsg import __version__
 from ovsg.grounding.engine import GroundingError
-from ovsg.scenes import SceneFileError, parse_scene
+from ovsg.scenes import SceneFileError, decode_json, parse_scene
 from ovsg.serve.limits import ServerLimits
 from ovsg.serve.schemas import GroundRequest, ParseRequest, ViewRequest
 from ovsg.session import Session, UnknownSceneError, scene_name
@@ -186,11 +186,11 @@ async def _read_body(request: Request, limit: int) -> bytes:
 
 def _scene_json(raw: bytes) -> Any:
     try:
-        return json.loads(raw.decode("utf-8"))
+        return decode_json(raw.decode("utf-8"), "the scene file")  # its nesting is checked first (no RecursionError)
     except UnicodeDecodeError:
         raise ApiError(400, "body", "the scene file is not UTF-8 text") from None
-    except json.JSONDecodeError as err:
-        raise ApiError(400, "body", f"the scene file is not valid JSON ({err})") from None
+    except SceneFileError as err:
+        raise ApiError(400, "body", str(err)) from None
 
 
 def _add_error_handlers(app: FastAPI) -> None:
