@@ -75,6 +75,7 @@ def test_oracle_parse_on_a_small_csv(tmp_path, capsys, encoders):
         "true_id": closest,
         "correct": True,
         "error": None,
+        "warnings": [],
     }
     assert unread["parsed"] is False and unread["graph"] is None and unread["correct"] is False
     assert unread["predicted_id"] is None and unread["true_id"] == closest
