@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import logging
 
 import pytest
 
@@ -14,6 +15,16 @@ DATA = default_data_root()
 needs_data = pytest.mark.skipif(
     not (DATA / "scannet" / "objects.jsonl.gz").is_file(), reason=f"ScanNet ground truth not found under {DATA}"
 )
+
+
+@pytest.fixture(autouse=True)
+def _log_levels_restored():
+    """An in-process run mutes the ovsg loggers for its lifetime (emulated._Worker); later tests need them."""
+    names = ("ovsg.parsing", "ovsg.encoders", "ovsg.grounding", "ovsg.query")
+    levels = {name: logging.getLogger(name).level for name in names}
+    yield
+    for name, level in levels.items():
+        logging.getLogger(name).setLevel(level)
 
 
 def _args(*argv: str) -> argparse.Namespace:

@@ -104,7 +104,7 @@ def _without_regions(graph):
 def test_unmatched_target_name_is_reported(demo_graph, caplog):
     with caplog.at_level("WARNING", logger="ovsg.grounding.engine"):
         Grounder(demo_graph).ground("target @ xyzzyqq")
-    assert "resembles 'xyzzyqq'" in caplog.text and "guesses" in caplog.text
+    assert "matches 'xyzzyqq' well" in caplog.text and "guesses" in caplog.text
 
 
 def test_superlatives_and_between_on_the_demo(demo_graph):

@@ -178,7 +178,8 @@ def test_comparative_phrases_are_floored_and_others_are_not(srp: SRPScorer) -> N
         ),
         ({"phrase_table__hash": "0" * 64}, r"phrase_table.hash is '0000.*' in its card but '[0-9a-f]{64}' here"),
         ({"phrase_table__name": "srp_phrases_v9"}, r"phrase table 'srp_phrases_v9', which this ovsg does not ship"),
-        ({"model__text_dim": 512}, r"text_dim is 512 in its card but 384 here"),
+        # the weights are read against the card before the encoder loads: their shapes say 384
+        ({"model__text_dim": 512}, r"shapes do not match its card: \S+ is \[16, 384\] in the file, \[16, 512\]"),
     ],
 )
 def test_mismatched_card_is_a_clear_error(tiny_checkpoint: Path, changes: dict, message: str) -> None:
@@ -197,7 +198,7 @@ def test_corrupt_weights_are_a_clear_error(tiny_checkpoint: Path, tmp_path: Path
     shutil.copy(tiny_checkpoint, other)
     shutil.copy(tiny_checkpoint.with_suffix(".json"), other.with_suffix(".json"))
     _edit_card(other, model__hidden=32)
-    with pytest.raises(ValueError, match="does not match the srp model"):
+    with pytest.raises(ValueError, match="shapes do not match its card: .* for the srp model the card describes"):
         SRPScorer(other)
 
 
