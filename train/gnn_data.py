@@ -6,6 +6,8 @@ the ``Grounder`` (the same candidates and pairs the hand-built scorers see) and 
 ``ovsg.scorers.gnn_features.featurize``. The label is the candidate that is the generated target;
 queries whose target is not among the candidates (nothing to rank) are dropped and counted. The
 target id is used for the label only, never as a feature. Results are cached (npz) by config.
+``GNNDataConfig.kinds`` says which emulated query kinds are trained on: the paper's object-only
+and whole by default (what the committed ``gnn_base`` saw); chain, negation and size can be added.
 """
 
 from __future__ import annotations
@@ -42,6 +44,9 @@ class GNNDataConfig:
     spatial_scorer: str = "srp"
     #: None: $OVSG_DATA_ROOT or ../shared/data
     data_root: str | None = None
+    #: Emulated query kinds trained on (``ovsg.benchmarks.emulated.QUERY_KINDS``); the paper's two by
+    #: default, the queries the committed gnn_base was trained on.
+    kinds: tuple[str, ...] = ("object-only", "whole")
 
 
 def _tables(config: GNNDataConfig, buildings: int, seed: int, workers_log: str) -> tuple[list[dict[str, Any]], dict]:
@@ -58,7 +63,13 @@ def _tables(config: GNNDataConfig, buildings: int, seed: int, workers_log: str) 
         logging.getLogger(name).setLevel(logging.ERROR)
     import ovsg.parsing.offline  # noqa: F401  (registers the offline parser)
 
-    em = EmulatedConfig(seed=seed, split="train", buildings=buildings, queries_per_building=config.queries_per_building)
+    em = EmulatedConfig(
+        seed=seed,
+        split="train",
+        buildings=buildings,
+        queries_per_building=config.queries_per_building,
+        kinds=tuple(config.kinds),  # type: ignore[arg-type]
+    )
     data = generate(em, np.random.default_rng(em.seed), ScanNetScenes(config.data_root))
     encoders = EncoderSet.from_config()
     spatial = SPATIAL_SCORERS.get(config.spatial_scorer)()
@@ -80,7 +91,7 @@ def _tables(config: GNNDataConfig, buildings: int, seed: int, workers_log: str) 
                     stats["not_parsed"] += 1
                     continue
             try:
-                table = grounder.match_table(query.star())
+                table = grounder.match_table(query)  # the whole tree, as the benchmark grounds it
             except ValueError:
                 stats["no_candidates"] += 1
                 continue
@@ -182,6 +193,7 @@ class GNNDataModule(L.LightningDataModule):
         parser: str = "offline",
         spatial_scorer: str = "srp",
         data_root: str | None = None,
+        kinds: tuple[str, ...] | list[str] = ("object-only", "whole"),
         cache_dir: str | None = None,
         batch_size: int = 64,
         seed: int = 0,
@@ -195,6 +207,7 @@ class GNNDataModule(L.LightningDataModule):
             parser=parser,
             spatial_scorer=spatial_scorer,
             data_root=data_root,
+            kinds=tuple(kinds),
         )
         self.cache_dir = cache_dir
         self.batch_size = batch_size
