@@ -293,9 +293,7 @@ def _show(args: argparse.Namespace) -> int:
     if args.objects:
         summary["objects"] = spec.listing(args.label)
         if args.label is not None and not summary["objects"]:
-            raise ValueError(
-                f"no node of scene {spec.name!r} is called {excerpt(args.label)}; `ovsg show` lists them"
-            )
+            raise ValueError(f"no node of scene {spec.name!r} is called {excerpt(args.label)}; `ovsg show` lists them")
     if args.json:
         print(json.dumps(summary, indent=2))
         return 0
