@@ -57,6 +57,7 @@ class Node:
     facing: np.ndarray | None = None  # (2,) unit xy direction the node's front faces, if known
     feature: np.ndarray | None = None  # (D,) instance feature in the object encoder's space
     points: np.ndarray | None = None  # (P,) point indices into the scan, for IoU_3D
+    color: np.ndarray | None = None  # (3,) mean sRGB colour, 0-255, if known
 
     @property
     def key(self) -> str:
@@ -117,9 +118,12 @@ class SceneGraph:
         self.boxes = np.stack([n.box for n in nodes]).astype(np.float64)  # (N, 6)
         self.centers = centers(self.boxes)  # (N, 3)
         self.facing = np.full((len(nodes), 2), np.nan)  # (N, 2), NaN where unknown
+        self.colors = np.full((len(nodes), 3), np.nan)  # (N, 3) sRGB 0-255, NaN where unknown
         for i, n in enumerate(nodes):
             if n.facing is not None:
                 self.facing[i] = n.facing
+            if n.color is not None:
+                self.colors[i] = n.color
         self.types = sorted({node_type(n.type).name for n in nodes})
         self._of_type = {
             t: np.array([i for i, n in enumerate(nodes) if node_type(n.type).name == t], dtype=np.int64)

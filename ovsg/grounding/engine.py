@@ -16,7 +16,7 @@ false gets the same distance 1, and far-off pairs tie instead of ranking.
 from __future__ import annotations
 
 import logging
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
@@ -26,7 +26,9 @@ from scipy.special import log_expit
 from ovsg.graph.predicates import canonical_predicate
 from ovsg.graph.scene_graph import Node, SceneGraph
 from ovsg.graph.types import relation_type
+from ovsg.grounding.attributes import SAME_ATTRIBUTE, attribute_distances, read_attributes
 from ovsg.grounding.config import GroundingConfig
+from ovsg.grounding.scene_names import SceneNames
 from ovsg.query.dsl import format_edge, parse_dsl
 from ovsg.query.graph import Neighbour, QueryGraph, QueryNode, Viewpoint
 from ovsg.scorers import SCORERS, EdgePairs, MatchTable, ScoredCandidates
@@ -89,6 +91,7 @@ class Grounder:
         self.config = config or GroundingConfig()
         self.scorer = SCORERS.get(self.config.method)
         self.spatial = spatial_scorer or SPATIAL_SCORERS.get(self.config.spatial_scorer)()
+        self.names = SceneNames(graph)
 
     # ----------------------------------------------------------------- public
     def ground(self, query: QueryGraph | str, top_k: int | None = None) -> list[GroundingResult]:
@@ -131,16 +134,46 @@ class Grounder:
         return MatchTable(candidates, target_dist, edges, ignored, self.config.match_table_settings())
 
     # ----------------------------------------------------------------- stage 1
-    def _name_distances(self, name: str, type_name: str) -> tuple[np.ndarray, np.ndarray]:
-        """Scene nodes of a type and their distance 1 - dot to a query name. Shapes: (N_t,), (N_t,)."""
-        nodes = self.graph.of_type(type_name)
+    def _name_distances(self, node: QueryNode) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Scene nodes of a query node's type, their name distance 1 - dot, and the node distance a table records.
+
+        The name is read with the attribute words no table scores (with all of them when attributes
+        are ablated; with its colour words for a node without a colour). With ``scene_names`` a label
+        of the name's own kind is distance 0 and the recorded distance is the name read against the
+        scene's labels (``SceneNames.relative``); without it the two are the same.
+        Shapes: (N_t,), (N_t,), (N_t,).
+        """
+        nodes = self.graph.of_type(node.type)
         if len(nodes) == 0:
-            return nodes, np.zeros(0)
-        q = self.graph.encoders.for_node_type(type_name).encode_one(name)
-        return nodes, 1.0 - self.graph.features(type_name) @ q
+            return nodes, np.zeros(0), np.zeros(0)
+        encoder, features = self.graph.encoders.for_node_type(node.type), self.graph.features(node.type)
+        reading = read_attributes(node.attributes) if self.config.uses("attributes") else None
+        texts = np.full(
+            len(nodes), replace(node, attributes=reading.kept).described if reading else node.described, object
+        )
+        if reading and reading.colour_words:
+            texts[~np.all(np.isfinite(self.graph.colors[nodes]), axis=1)] = node.described
+        dist, same = np.empty(len(nodes)), np.zeros(len(nodes), dtype=bool)
+        for text in set(texts):
+            rows = texts == text
+            dist[rows] = 1.0 - features[rows] @ encoder.encode_one(text)
+            same[rows] = self.names.same_kind(text, node.type)[rows]
+        if not self.config.uses("scene_names"):
+            return nodes, dist, dist
+        dist[same] = 0.0
+        return nodes, dist, self.names.relative(node.type, dist)
+
+    def _attribute_terms(self, node: QueryNode, peers: np.ndarray) -> np.ndarray:
+        """The attribute term of each peer, scene nodes matching the node's name (``attribute_distances``).
+
+        Shapes: peers (M,) -> (M,).
+        """
+        if not node.attributes or not self.config.uses("attributes"):
+            return np.zeros(len(peers))
+        return attribute_distances(read_attributes(node.attributes), self.graph.boxes[peers], self.graph.colors[peers])
 
     def _candidates(self, query: QueryGraph) -> tuple[np.ndarray, np.ndarray]:
-        nodes, dist = self._name_distances(query.target.described, query.target.type)
+        nodes, dist, score = self._name_distances(query.target)
         if len(nodes) == 0:
             raise GroundingError(
                 f"scene {self.graph.name!r} has no {query.target.type} nodes, so the target "
@@ -158,7 +191,7 @@ class Grounder:
             )
         keep = np.flatnonzero(dist <= dist.min() + self.config.candidate_margin)
         keep = keep[np.argsort(dist[keep], kind="stable")[: self.config.max_candidates]]
-        return nodes[keep], dist[keep]
+        return nodes[keep], score[keep] + self._attribute_terms(query.target, nodes[keep])
 
     # ----------------------------------------------------------------- stage 2
     def _edge_pairs(
@@ -208,19 +241,18 @@ class Grounder:
         return d / norm if norm > VIEWER_MIN_DISTANCE else None
 
     def _members(self, node: QueryNode) -> np.ndarray:
-        """Scene nodes that match a query node's name as well as the best one does (its kind)."""
-        nodes, dist = self._name_distances(node.described, node.type)
+        """Scene nodes that match a query node's name as well as the best one does (its kind), and its attributes."""
+        nodes, dist, _ = self._name_distances(node)
         if len(nodes) == 0 or dist.min() > WEAK_MATCH_DISTANCE:
             return nodes[:0]
-        return nodes[dist <= dist.min() + SAME_KIND_DISTANCE]
+        kind = nodes[dist <= dist.min() + SAME_KIND_DISTANCE]
+        return kind[self._attribute_terms(node, kind) <= SAME_ATTRIBUTE]
 
     def _anchor_pool(self, node: QueryNode) -> tuple[np.ndarray, np.ndarray]:
         """Scene nodes that may play a query node: those within ``anchor_margin`` of its best name match."""
-        pool, dist = self._name_distances(node.described, node.type)
-        if len(pool):
-            close = dist <= dist.min() + self.config.anchor_margin
-            pool, dist = pool[close], dist[close]
-        return pool, dist
+        pool, dist, score = self._name_distances(node)
+        close = dist <= dist.min() + self.config.anchor_margin if len(pool) else np.zeros(0, dtype=bool)
+        return pool[close], score[close] + self._attribute_terms(node, pool[close])
 
     def _pose_pairs(
         self, neighbour: Neighbour, candidates: np.ndarray, look: np.ndarray | None, faced: bool
@@ -353,9 +385,9 @@ class Grounder:
         else:
             own_end, other_end = table.object, table.subject
         rows = np.flatnonzero(position[own_end] >= 0)
-        pool, pool_dist = self._name_distances(neighbour.node.described, neighbour.node.type)
+        pool, _, pool_dist = self._name_distances(neighbour.node)
         node_dist_of = np.full(len(self.graph), np.inf)
-        node_dist_of[pool] = pool_dist
+        node_dist_of[pool] = pool_dist + self._attribute_terms(neighbour.node, pool)
         rows = rows[np.isfinite(node_dist_of[other_end[rows]])]  # the other end must be of the query node's type
         encoder = self.graph.encoders.for_relation_type(neighbour.edge.type)
         q = encoder.encode_one(canonical_predicate(neighbour.edge.phrase))

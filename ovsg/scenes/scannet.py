@@ -2,7 +2,8 @@
 
 Each scan becomes one ``SceneSpec``: its objects with their ScanNet instance ids (the
 ids Sr3D, Nr3D and ScanRefer refer to), facing directions where ScanNet knows them,
-and one region named after the scan's ``scene_type`` whose box holds every object.
+mean colours (the mean of the points' colours: ``rgba`` without its alpha), and one
+region named after the scan's ``scene_type`` whose box holds every object.
 """
 
 from __future__ import annotations
@@ -99,7 +100,8 @@ def _object_node(scene_id: str, obj: dict[str, Any]) -> Node:
         direction = np.asarray(obj["front_point"][:2], dtype=np.float64) - np.asarray(obj["center"][:2])
         norm = float(np.linalg.norm(direction))
         facing = direction / norm if norm > 0 else None
-    return Node(id=int(obj["id"]), type="object", text=str(obj["label"]), box=box, facing=facing)
+    color = np.asarray(obj["rgba"][:3], dtype=np.float64) if obj.get("rgba") is not None else None
+    return Node(id=int(obj["id"]), type="object", text=str(obj["label"]), box=box, facing=facing, color=color)
 
 
 def _region_name(scene_type: str) -> str:

@@ -25,7 +25,7 @@ VERSION = 1
 _TOP_FIELDS = {"format", "version", "name", "objects", "agents", "regions", "nodes", "relations"}
 _BOX_FIELDS = {"min", "max", "center", "size"}
 _FIELDS = {
-    "objects": ({"id", "label"}, {"box", "feature", "points", "front"}),
+    "objects": ({"id", "label"}, {"box", "feature", "points", "front", "color"}),
     "agents": ({"id", "name"}, {"box", "position", "front"}),
     "regions": ({"id", "name", "box"}, set()),
     "nodes": ({"id", "type", "name", "box"}, {"feature", "front"}),
@@ -136,7 +136,13 @@ def _parse_node(section: str, entry: dict[str, Any], fail: Callable[[str], None]
         if norm == 0:
             fail("'front' (the xy direction the object faces) is a zero vector")
         facing = front / norm
-    return Node(id=node_id, type=type_name, text=text.strip(), box=box, facing=facing, feature=feature, points=points)
+    color = None
+    if "color" in entry:
+        color = np.asarray(_vector(entry["color"], 3, "'color' ([r, g, b], 0-255)", fail))
+        if np.any((color < 0) | (color > 255)):
+            fail(f"'color' values must lie in 0-255 (sRGB), got {entry['color']!r}")
+    text = text.strip()
+    return Node(node_id, type_name, text, box, facing=facing, feature=feature, points=points, color=color)
 
 
 def _parse_box(box: Any, fail: Callable[[str], None]) -> np.ndarray:
@@ -230,6 +236,8 @@ def scene_to_dict(spec: SceneSpec) -> dict[str, Any]:
             entry["feature"] = n.feature.tolist()
         if n.facing is not None:
             entry["front"] = [round(float(v), 4) for v in n.facing]
+        if n.color is not None and n.type == "object":
+            entry["color"] = [round(float(v), 2) for v in n.color]
         sections[n.type + "s" if n.type in ("object", "agent", "region") else "nodes"].append(entry)
     doc: dict[str, Any] = {"format": FORMAT, "version": VERSION, "name": spec.name}
     doc.update({k: v for k, v in sections.items() if v})

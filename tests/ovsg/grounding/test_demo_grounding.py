@@ -131,8 +131,9 @@ def test_comparative_relation_prefers_the_exactly_named_anchor(encoders):
     ]
     graph = SceneGraph(nodes, [], encoders, name="lamps")
     assert Grounder(graph).ground("target @ lamp; lamp -- near -- chair")[0].node.id == 1
-    absolute = Grounder(graph, GroundingConfig(relative_relations=False)).ground("target @ lamp; lamp -- near -- chair")
-    assert absolute[0].node.id == 2  # without comparison, the look-alike anchor wins
+    # without comparison (and names read on the absolute scale), the look-alike anchor wins
+    absolute = GroundingConfig(relative_relations=False, ablate=("scene_names",))
+    assert Grounder(graph, absolute).ground("target @ lamp; lamp -- near -- chair")[0].node.id == 2
 
 
 class _EverythingHolds:

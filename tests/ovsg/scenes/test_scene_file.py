@@ -43,6 +43,7 @@ def valid_doc() -> dict[str, Any]:
                 "feature": [0.0, 3.0, 4.0],
                 "points": [7, 8, 9],
                 "front": [0.0, -2.0],
+                "color": [200, 30, 30.5],
             },
         ],
         "agents": [
@@ -98,8 +99,9 @@ def test_feature_points_and_front() -> None:
     assert cup.points is not None and cup.points.tolist() == [7, 8, 9]
     np.testing.assert_allclose(cup.facing, [0.0, -1.0])  # normalised to a unit vector
     np.testing.assert_allclose(nodes["nami"].facing, [1.0, 0.0])
+    np.testing.assert_allclose(cup.color, [200.0, 30.0, 30.5])
     table = nodes["1"]
-    assert table.feature is None and table.points is None and table.facing is None
+    assert table.feature is None and table.points is None and table.facing is None and table.color is None
 
 
 def test_agent_position_gives_person_sized_box_standing_on_it() -> None:
@@ -160,7 +162,7 @@ def test_round_trip_through_scene_to_dict(robot_type: str) -> None:
     assert [(n.id, n.type, n.text) for n in again.nodes] == [(n.id, n.type, n.text) for n in spec.nodes]
     for a, b in zip(spec.nodes, again.nodes):
         np.testing.assert_allclose(b.box, a.box, atol=1e-4)
-        for field in ("facing", "feature", "points"):
+        for field in ("facing", "feature", "points", "color"):
             x, y = getattr(a, field), getattr(b, field)
             assert (x is None) == (y is None), (a.id, field)
             if x is not None:
@@ -278,6 +280,16 @@ ERRORS = {
     "NaN in box": (_set("objects", 1, box=_box([0, NAN, 0], [1, 1, 1])), "objects[1]", "box min has a NaN"),
     "NaN in position": (_set("agents", 0, position=[1.0, NAN, 0.0]), "agents[0]", "position has a NaN"),
     "NaN in feature": (_set("objects", 1, feature=[1.0, NAN]), "objects[1]", "feature has a NaN"),
+    "colour of two numbers": (
+        _set("objects", 1, color=[10, 20]),
+        "objects[1]",
+        r"'color' \(\[r, g, b\], 0-255\) must be 3",
+    ),
+    "colour as a name": (_set("objects", 0, color="red"), "objects[0]", "'color'.*must be 3 numbers"),
+    "colour above 255": (_set("objects", 1, color=[0, 256, 0]), "objects[1]", "'color' values must lie in 0-255"),
+    "negative colour": (_set("objects", 1, color=[-1, 0, 0]), "objects[1]", "'color' values must lie in 0-255"),
+    "NaN in colour": (_set("objects", 1, color=[1.0, NAN, 0.0]), "objects[1]", "'color'.*has a NaN"),
+    "colour on an agent": (_set("agents", 0, color=[1, 2, 3]), "agents[0]", "unknown field.*color"),
     "infinite box": (
         _set("objects", 0, box=_box([0, 0, 0], [1, INF, 1])),
         "objects[0]",

@@ -1,0 +1,77 @@
+"""Query names read against the scene's own labels: which of this room's kinds does the speaker mean?
+
+A name's feature distance to a label (1 - cosine) is on an absolute scale: "rucksack" is
+0.475 from "backpack" and 0.512 from "bed", nearly a tie, although in a room with one
+backpack and one bed the backpack is plainly meant. Here a name is scored by a softmax over
+the scene's distinct labels of the node's type: the node distance is ``-log p(label | name)``,
+with ``p`` proportional to ``exp(-distance / NAME_TEMPERATURE)``, so the best label of the
+room gets most of the mass and a runner-up 0.04 farther gets much less.
+
+Before that, names of one kind are merged: ScanNet's variants ("kitchen cabinets" ->
+"kitchen cabinet", ``ovsg/data/scannet_label_synonyms.json``), spaces ("arm chair" /
+"armchair") and plural endings ("doors" / "door"). A label of the query name's own kind is an
+exact match (distance 0), and labels of one kind share one entry of the softmax.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.special import logsumexp
+
+from ovsg.graph.scene_graph import SceneGraph
+from ovsg.word_tables import WordTables
+
+_TABLES = WordTables.packaged("scannet_label_synonyms")
+#: ScanNet raw category -> the category it stands for, where they differ.
+CANONICAL: dict[str, str] = _TABLES.take("canonical", dict[str, str])
+_TABLES.close()
+
+#: Softmax temperature over the scene's labels, in units of name distance (1 - cosine).
+NAME_TEMPERATURE = 0.1
+
+
+def kind_key(text: str) -> str:
+    """One key per kind of name: ScanNet's category, no spaces, singular ("Kitchen Cabinets": "kitchencabinet")."""
+    name = " ".join(text.lower().split())
+    name = CANONICAL.get(name, name)
+    key = name.replace(" ", "").replace("-", "")
+    for plural, singular in (("ies", "y"), ("ves", "f"), ("ches", "ch"), ("shes", "sh"), ("xes", "x"), ("ses", "s")):
+        if key.endswith(plural) and len(key) > len(plural) + 2:
+            return key[: -len(plural)] + singular
+    if key.endswith("s") and not key.endswith("ss") and len(key) > 3:
+        return key[:-1]
+    return key
+
+
+class SceneNames:
+    """The distinct kinds of a scene's nodes, per type, for reading query names against them."""
+
+    def __init__(self, graph: SceneGraph) -> None:
+        self._graph = graph
+        self._kinds: dict[str, tuple[np.ndarray, np.ndarray]] = {}
+
+    def _kinds_of(self, type_name: str) -> tuple[np.ndarray, np.ndarray]:
+        """Each node's kind key and its group. Shapes: (N_t,) keys, (N_t,) group index."""
+        if type_name not in self._kinds:
+            keys = np.array([kind_key(self._graph.nodes[i].text) for i in self._graph.of_type(type_name)], dtype=object)
+            _, group = np.unique(keys, return_inverse=True) if len(keys) else (keys, np.zeros(0, dtype=np.int64))
+            self._kinds[type_name] = (keys, group.astype(np.int64))
+        return self._kinds[type_name]
+
+    def same_kind(self, name: str, type_name: str) -> np.ndarray:
+        """Which nodes of the type carry a label of the name's own kind. Shapes: (N_t,) bool."""
+        keys, _ = self._kinds_of(type_name)
+        return keys == kind_key(name)
+
+    def relative(self, type_name: str, dist: np.ndarray) -> np.ndarray:
+        """``-log p(kind | name)`` per node from its name distance, a softmax over the scene's kinds.
+
+        A node is scored by its own distance; the normaliser counts each kind once, at its
+        best node's distance. Shapes: dist (N_t,) aligned with ``graph.of_type(type_name)`` -> (N_t,).
+        """
+        if len(dist) == 0:
+            return dist
+        _, group = self._kinds_of(type_name)
+        best = np.full(int(group.max()) + 1, np.inf)
+        np.minimum.at(best, group, dist)
+        return dist / NAME_TEMPERATURE + logsumexp(-best / NAME_TEMPERATURE)

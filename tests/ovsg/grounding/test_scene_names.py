@@ -1,0 +1,67 @@
+"""Query names read against the scene's own labels: synonyms, plurals, and a softmax over the room's kinds."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from ovsg.graph.scene_graph import Node, SceneGraph
+from ovsg.grounding.config import GroundingConfig
+from ovsg.grounding.engine import Grounder
+from ovsg.grounding.scene_names import kind_key
+
+
+def box(x: float, y: float = 0.0, size: tuple[float, float, float] = (0.4, 0.4, 0.6)) -> np.ndarray:
+    return np.array([x, y, 0.0, x + size[0], y + size[1], size[2]])
+
+
+@pytest.mark.parametrize(
+    ("a", "b"),
+    [
+        ("door", "doors"),
+        ("Kitchen Cabinets", "kitchen cabinet"),
+        ("arm chair", "armchair"),
+        ("shelves", "shelf"),
+        ("boxes", "box"),
+        ("wardrobe closet", "wardrobe"),
+    ],
+)
+def test_one_kind_one_key(a: str, b: str) -> None:
+    assert kind_key(a) == kind_key(b)
+
+
+@pytest.mark.parametrize(("a", "b"), [("chair", "armchair"), ("glass", "grass"), ("table", "end table")])
+def test_different_kinds_keep_their_keys(a: str, b: str) -> None:
+    assert kind_key(a) != kind_key(b)
+
+
+@pytest.fixture(scope="module")
+def bedroom(encoders) -> SceneGraph:
+    """One backpack and one bed, a lamp just left of each; the lamp by the bed is the more clearly left one."""
+    nodes = [
+        Node(1, "object", "lamp", box(0.0)),  # 0.5 m left of the backpack
+        Node(2, "object", "backpack", box(0.9)),
+        Node(3, "object", "lamp", box(4.0)),  # 0.2 m left of the bed
+        Node(4, "object", "bed", box(4.6, size=(2.0, 1.6, 0.5))),
+        Node(5, "object", "doors", box(8.0, size=(1.0, 0.1, 2.0))),
+    ]
+    return SceneGraph(nodes, [], encoders, name="bedroom")
+
+
+def test_a_rucksack_is_this_rooms_backpack(bedroom: SceneGraph) -> None:
+    query = "target @ lamp; lamp -- left of -- rucksack"
+    results = Grounder(bedroom).ground(query)
+    best, other = results[0], results[1]
+    assert best.node.id == 1 and best.explanation["edges"][0]["matched"]["label"] == "backpack"
+    # read against the room, the backpack is by far the better rucksack than the bed
+    assert best.explanation["edges"][0]["node_likelihood"] > 1.3 * other.explanation["edges"][0]["node_likelihood"]
+    absolute = Grounder(bedroom, GroundingConfig(ablate=("scene_names",))).ground(query)
+    gap = absolute[0].explanation["edges"][0]["node_likelihood"] / absolute[1].explanation["edges"][0]["node_likelihood"]
+    assert gap < 1.15  # on the absolute scale the two names nearly tie
+
+
+def test_a_label_of_the_names_kind_is_an_exact_match(bedroom: SceneGraph) -> None:
+    best = Grounder(bedroom).ground("target @ door")[0]
+    assert best.node.text == "doors" and best.explanation["target"]["node_distance"] < 0.01
+    ablated = Grounder(bedroom, GroundingConfig(ablate=("scene_names",))).ground("target @ door")[0]
+    assert ablated.explanation["target"]["node_distance"] > 0.01
