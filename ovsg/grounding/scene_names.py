@@ -5,12 +5,13 @@ A name's feature distance to a label (1 - cosine) is on an absolute scale: "ruck
 backpack and one bed the backpack is plainly meant. Here a name is scored by a softmax over
 the scene's distinct labels of the node's type: the node distance is ``-log p(label | name)``,
 with ``p`` proportional to ``exp(-distance / NAME_TEMPERATURE)``, so the best label of the
-room gets most of the mass and a runner-up 0.04 farther gets much less.
+room gets the most mass and a runner-up 0.07 farther half as much.
 
 Before that, names of one kind are merged: ScanNet's variants ("kitchen cabinets" ->
 "kitchen cabinet", ``ovsg/data/scannet_label_synonyms.json``), spaces ("arm chair" /
 "armchair") and plural endings ("doors" / "door"). A label of the query name's own kind is an
-exact match (distance 0), and labels of one kind share one entry of the softmax.
+exact match (distance 0), unless the scene carries the name itself as a label: then that label is
+meant (ScanNet labels "kitchen cabinets" apart from "kitchen cabinet", and Sr3D names them apart).
 """
 
 from __future__ import annotations
@@ -44,34 +45,46 @@ def kind_key(text: str) -> str:
 
 
 class SceneNames:
-    """The distinct kinds of a scene's nodes, per type, for reading query names against them."""
+    """The distinct labels and kinds of a scene's nodes, per type, for reading query names against them."""
 
     def __init__(self, graph: SceneGraph) -> None:
         self._graph = graph
-        self._kinds: dict[str, tuple[np.ndarray, np.ndarray]] = {}
+        self._labels: dict[str, tuple[np.ndarray, np.ndarray, np.ndarray]] = {}
 
-    def _kinds_of(self, type_name: str) -> tuple[np.ndarray, np.ndarray]:
-        """Each node's kind key and its group. Shapes: (N_t,) keys, (N_t,) group index."""
-        if type_name not in self._kinds:
-            keys = np.array([kind_key(self._graph.nodes[i].text) for i in self._graph.of_type(type_name)], dtype=object)
-            _, group = np.unique(keys, return_inverse=True) if len(keys) else (keys, np.zeros(0, dtype=np.int64))
-            self._kinds[type_name] = (keys, group.astype(np.int64))
-        return self._kinds[type_name]
+    def _labels_of(self, type_name: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Each node's label (lower case, single-spaced), its kind key and its label's group.
+
+        Shapes: (N_t,) labels, (N_t,) keys, (N_t,) group index.
+        """
+        if type_name not in self._labels:
+            texts = [" ".join(self._graph.nodes[i].text.lower().split()) for i in self._graph.of_type(type_name)]
+            labels = np.array(texts, dtype=object)
+            keys = np.array([kind_key(t) for t in texts], dtype=object)
+            group = np.unique(labels, return_inverse=True)[1] if len(labels) else np.zeros(0, dtype=np.int64)
+            self._labels[type_name] = (labels, keys, group.astype(np.int64))
+        return self._labels[type_name]
 
     def same_kind(self, name: str, type_name: str) -> np.ndarray:
-        """Which nodes of the type carry a label of the name's own kind. Shapes: (N_t,) bool."""
-        keys, _ = self._kinds_of(type_name)
-        return keys == kind_key(name)
+        """Which nodes of the type the name names exactly: its own label when the scene has it, else its kind.
+
+        A scene that carries both "kitchen cabinet" and "kitchen cabinets" means two things by them
+        (ScanNet labels a row of cabinets apart from one), so variants merge only when the scene has
+        no label that is the name itself. Shapes: (N_t,) bool.
+        """
+        labels, keys, _ = self._labels_of(type_name)
+        name = " ".join(name.lower().split())
+        exact = labels == name
+        return exact if exact.any() else keys == kind_key(name)
 
     def relative(self, type_name: str, dist: np.ndarray) -> np.ndarray:
-        """``-log p(kind | name)`` per node from its name distance, a softmax over the scene's kinds.
+        """``-log p(label | name)`` per node from its name distance, a softmax over the scene's kinds.
 
-        A node is scored by its own distance; the normaliser counts each kind once, at its
-        best node's distance. Shapes: dist (N_t,) aligned with ``graph.of_type(type_name)`` -> (N_t,).
+        A node is scored by its own distance; the normaliser counts each distinct label once, at
+        its best node's distance. Shapes: dist (N_t,) aligned with ``graph.of_type(type_name)`` -> (N_t,).
         """
         if len(dist) == 0:
             return dist
-        _, group = self._kinds_of(type_name)
+        _, _, group = self._labels_of(type_name)
         best = np.full(int(group.max()) + 1, np.inf)
         np.minimum.at(best, group, dist)
         return dist / NAME_TEMPERATURE + logsumexp(-best / NAME_TEMPERATURE)

@@ -50,14 +50,17 @@ def bedroom(encoders) -> SceneGraph:
 
 def test_a_rucksack_is_this_rooms_backpack(bedroom: SceneGraph) -> None:
     query = "target @ lamp; lamp -- left of -- rucksack"
-    results = Grounder(bedroom).ground(query)
-    best, other = results[0], results[1]
+    best, other = Grounder(bedroom).ground(query)[:2]
     assert best.node.id == 1 and best.explanation["edges"][0]["matched"]["label"] == "backpack"
-    # read against the room, the backpack is by far the better rucksack than the bed
-    assert best.explanation["edges"][0]["node_likelihood"] > 1.3 * other.explanation["edges"][0]["node_likelihood"]
+    assert other.explanation["edges"][0]["matched"]["label"] == "bed"
+    # read against the room, the backpack is by far the better rucksack; on the absolute scale they nearly tie
+    assert _anchor_likelihood(best) > 1.5 * _anchor_likelihood(other)
     absolute = Grounder(bedroom, GroundingConfig(ablate=("scene_names",))).ground(query)
-    gap = absolute[0].explanation["edges"][0]["node_likelihood"] / absolute[1].explanation["edges"][0]["node_likelihood"]
-    assert gap < 1.15  # on the absolute scale the two names nearly tie
+    assert _anchor_likelihood(absolute[0]) < 1.15 * _anchor_likelihood(absolute[1])
+
+
+def _anchor_likelihood(result) -> float:
+    return result.explanation["edges"][0]["node_likelihood"]
 
 
 def test_a_label_of_the_names_kind_is_an_exact_match(bedroom: SceneGraph) -> None:
@@ -65,3 +68,12 @@ def test_a_label_of_the_names_kind_is_an_exact_match(bedroom: SceneGraph) -> Non
     assert best.node.text == "doors" and best.explanation["target"]["node_distance"] < 0.01
     ablated = Grounder(bedroom, GroundingConfig(ablate=("scene_names",))).ground("target @ door")[0]
     assert ablated.explanation["target"]["node_distance"] > 0.01
+
+
+def test_a_scene_that_has_the_name_itself_means_that_label(encoders) -> None:
+    nodes = [Node(1, "object", "kitchen cabinet", box(0.0)), Node(2, "object", "kitchen cabinets", box(2.0))]
+    graph = SceneGraph(nodes, [], encoders, name="kitchen")
+    for name, exact in (("kitchen cabinets", 2), ("kitchen cabinet", 1)):
+        results = Grounder(graph).ground(f"target @ {name}")
+        likelihoods = [r.explanation["target"]["node_likelihood"] for r in results]
+        assert results[0].node.id == exact and likelihoods[0] > 1.5 * likelihoods[1]  # not merged into one kind
