@@ -92,7 +92,8 @@ def test_page_renders_in_headless_chromium(tmp_path: Path, encoders) -> None:
     dom = subprocess.run([CHROMIUM, *flags, "--dump-dom", page.as_uri()], capture_output=True, text=True, timeout=180)
     assert "js-plotly-plot" in dom.stdout, dom.stderr[-2000:]
     assert re.search(r"<li[^>]*class=\"selected\"[^>]*>cup \(id 3, object\)", dom.stdout)
-    assert "zoro {agent} -- like [abstract] -- mug {object}: likes, node 1.000" in dom.stdout
+    # the node likelihood of the exactly named agent, read against the scene's other agents
+    assert re.search(r"zoro \{agent\} -- like \[abstract\] -- mug \{object\}: likes, node 0\.99\d", dom.stdout)
     assert "<canvas" in dom.stdout  # the 3D scene was drawn with WebGL
     subprocess.run([CHROMIUM, *flags, f"--screenshot={shot}", page.as_uri()], capture_output=True, timeout=180)
     from matplotlib.image import imread
