@@ -7,4 +7,4 @@ output for a given config and seed changes; checkpoints record it.
 
 from __future__ import annotations
 
-DATA_SYNTH_VERSION = "1"
+DATA_SYNTH_VERSION = "2"

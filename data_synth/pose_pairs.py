@@ -22,6 +22,11 @@ Pairs come from three sources:
   left front vs left back, on vs under (roles swapped), in vs on (resting on top
   instead), on vs hovering, near vs a gap just beyond the threshold, a centre just
   inside the anchor's extent;
+  and the furniture-true readings of the rules: a share of "under" pairs is a thing on the floor
+  under a table's top (hard negatives: beside the table, reaching its top, an anchor too tall to be
+  a table), a share of "on" pairs a thing on an inner shelf of a bookcase box (on the box's floor,
+  sticking out of its top, off its footprint), and "against" pairs touch a box or a thin wall
+  face to face (a gap just too wide, corners only, heights apart);
 - ``real``: ScanNet objects with their nearest neighbours, as the engine pairs them;
 - ``random``: real box shapes at random offsets.
 
@@ -45,7 +50,16 @@ from ovsg.graph.box import centers
 from ovsg.spatial import rules
 from ovsg.spatial.frames import WORLD_LOOK, look_for_anchor, look_for_viewer, to_frame
 from ovsg.spatial.phrases import TRAIN_TABLE, load_phrase_table
-from ovsg.spatial.rules import BASE_RELATIONS, NEAR_DISTANCE, SUPPORT_TOLERANCE
+from ovsg.spatial.rules import (
+    AGAINST_FACE_SHARE,
+    AGAINST_GAP,
+    BASE_RELATIONS,
+    FLOOR_TOLERANCE,
+    NEAR_DISTANCE,
+    SUPPORT_TOLERANCE,
+    TABLE_MAX_HEIGHT,
+    UNDER_CLEARANCE,
+)
 
 log = logging.getLogger(__name__)
 
@@ -53,6 +67,9 @@ GENERATOR = "data_synth.pose_pairs"
 FRAMES = ("world", "anchor", "viewer")
 SOURCES = ("constructed", "real", "random")
 VERTICAL = ("on", "in", "above", "under")
+#: Constructed pairs by how they are placed: beside, on/in/above/under, furniture-true under and on, against.
+FURNITURE_KINDS = ("under_top", "on_shelf")
+KINDS = ("horizontal", *VERTICAL, *FURNITURE_KINDS, "against")
 DIRECTIONS = {"left": (0, -1), "right": (0, 1), "front": (1, -1), "behind": (1, 1)}  # axis, sign
 
 
@@ -83,6 +100,10 @@ class PosePairConfig:
     near_weight: float = 0.35
     #: Share of constructed pairs where one relation of the target combination just fails.
     hard_negative_rate: float = 0.35
+    #: Share of constructed "under" and "on" pairs built as furniture: under a table's top, on a shelf.
+    furniture_rate: float = 0.4
+    #: Share of constructed "against" pairs whose anchor is a wall (thin and tall).
+    wall_rate: float = 0.5
     #: Share of pairs with a zero-extent box (along one to three axes).
     degenerate_rate: float = 0.03
     #: Metres: the largest distance of a directional placement and of a random offset.
@@ -99,8 +120,9 @@ class PosePairConfig:
             raise ValueError("source and frame shares must be >= 0 with a positive sum")
         if self.frame_world + self.frame_anchor + self.frame_viewer <= 0:
             raise ValueError("frame shares must have a positive sum")
-        if not (0 <= self.hard_negative_rate <= 1 and 0 <= self.degenerate_rate <= 1):
-            raise ValueError("hard_negative_rate and degenerate_rate must be in [0, 1]")
+        rates = (self.hard_negative_rate, self.degenerate_rate, self.furniture_rate, self.wall_rate)
+        if not all(0 <= r <= 1 for r in rates):
+            raise ValueError("hard_negative_rate, degenerate_rate, furniture_rate and wall_rate must be in [0, 1]")
         if self.vertical_weight <= 0 or self.near_weight <= 0:
             raise ValueError("vertical_weight and near_weight must be positive")
         if not (0 < self.viewer_min <= self.viewer_max) or self.far <= 0:
@@ -288,12 +310,20 @@ def _constructed(
     z_anc = np.where(rng.random(n) < 0.7, 0.0, rng.uniform(0.3, 1.5, n))  # anchor bottom
     swap = np.zeros(n, dtype=bool)  # build the mirrored configuration, then exchange the boxes
 
-    kind = np.array([next((v for v in VERTICAL if v in combos[k]), "horizontal") for k in combo])
-    for name in ("horizontal", *VERTICAL):
+    kind = np.array([next((v for v in (*VERTICAL, "against") if v in combos[k]), "horizontal") for k in combo])
+    furniture = np.isin(kind, ("under", "on")) & (rng.random(n) < cfg.furniture_rate)
+    kind[furniture] = np.where(kind[furniture] == "under", "under_top", "on_shelf")
+    for name in KINDS:
         idx = np.flatnonzero(kind == name)
         if len(idx) == 0:
             continue
-        if name == "horizontal":
+        if name in FURNITURE_KINDS:
+            s, a = _furniture_sizes(rng, name, violated[idx] != "", stats.sample_sizes(rng, len(idx)))
+        elif name == "against":
+            s, a = stats.sample_sizes(rng, len(idx)), stats.sample_sizes(rng, len(idx))
+            wall = rng.random(len(idx)) < cfg.wall_rate
+            a[wall] = _wall_sizes(rng, int(wall.sum()))
+        elif name == "horizontal":
             s, a = stats.sample_sizes(rng, len(idx)), stats.sample_sizes(rng, len(idx))
         else:  # "under" is built as "the subject above the anchor" and swapped, so it borrows "above" shapes
             s, a = stats.sample_pair_sizes(rng, len(idx), "above" if name == "under" else name)
@@ -304,13 +334,17 @@ def _constructed(
     ax, ay = _framed_half_extents(anchor_size, look)
     hs, ha = subject_size[:, 2], anchor_size[:, 2]
 
-    for name in ("horizontal", *VERTICAL):
+    for name in KINDS:
         idx = np.flatnonzero(kind == name)
         if len(idx) == 0:
             continue
         sub = (sx[idx], sy[idx], ax[idx], ay[idx], hs[idx], ha[idx], z_anc[idx])
         targets = [combos[k] for k in combo[idx]]
-        if name == "horizontal":
+        if name in FURNITURE_KINDS:
+            off, zs, sw = _furniture(rng, name, violated[idx] != "", *sub)
+        elif name == "against":
+            off, zs, sw = _against(rng, violated[idx] == "against", *sub)
+        elif name == "horizontal":
             off, zs, sw = _horizontal(cfg, rng, targets, violated[idx], *sub)
         elif name in ("on", "in"):
             off, zs, sw = _support(rng, name, violated[idx], *sub)
@@ -455,6 +489,94 @@ def _vertical(rng, name, targets, violated, sx, sy, ax, ay, hs, ha, za):
     return offset, zs, swap
 
 
+def _furniture_sizes(rng: np.random.Generator, name: str, hard: np.ndarray, real: np.ndarray):
+    """(subject, anchor) extents for "under a table's top" and "on a shelf", with ScanNet's proportions.
+
+    "under_top": a table or desk (0.4 m to ``TABLE_MAX_HEIGHT`` high; a share of hard negatives
+    taller, as a cabinet) and a real object's footprint below its top (some reaching it);
+    "on_shelf": a bookcase or shelf box (0.3-0.7 m deep, 0.6-2.4 m high) and a small object.
+    Shapes: hard (n,) bool, real (n, 3) real extents -> (n, 3), (n, 3)
+    """
+    n = len(hard)
+    mode = rng.random(n)
+    if name == "under_top":
+        anchor = np.stack(
+            [rng.uniform(0.6, 2.4, n), rng.uniform(0.45, 1.3, n), rng.uniform(0.4, TABLE_MAX_HEIGHT, n)], 1
+        )
+        too_tall = hard & (mode < 0.25)
+        anchor[too_tall, 2] = rng.uniform(TABLE_MAX_HEIGHT + 0.01, 2.2, int(too_tall.sum()))
+        room = anchor[:, 2] - UNDER_CLEARANCE
+        height = np.minimum(real[:, 2], room * rng.uniform(0.3, 0.98, n))
+        reaching = hard & (mode >= 0.25) & (mode < 0.5)  # a pushed-in chair reaches the table's top
+        height[reaching] = room[reaching] + rng.uniform(0.01, 0.3, int(reaching.sum()))
+    else:
+        anchor = np.stack([rng.uniform(0.5, 2.5, n), rng.uniform(0.25, 0.7, n), rng.uniform(0.6, 2.4, n)], 1)
+        height = np.minimum(real[:, 2], rng.uniform(0.05, 0.45, n))
+        height = np.minimum(height, anchor[:, 2] - FLOOR_TOLERANCE - 0.02)
+    footprint = np.minimum(real[:, :2], 0.9 * anchor[:, :2])
+    subject = np.concatenate([footprint, np.maximum(height, 0.02)[:, None]], axis=1)
+    return subject, anchor
+
+
+def _furniture(rng, name, hard, sx, sy, ax, ay, hs, ha, za):
+    """ "under_top": the subject on the anchor's floor inside its footprint; "on_shelf": on an inner
+    shelf of the anchor's box. Hard negatives: the centre just off the footprint (beside the table or
+    bookcase), or (on_shelf) standing on the box's floor or sticking out of its top."""
+    n = len(hard)
+    offset = np.stack([rng.uniform(-0.9, 0.9, n) * ax, rng.uniform(-0.9, 0.9, n) * ay], axis=1)
+    if name == "under_top":
+        zs = za + rng.uniform(-0.9, 0.9, n) * FLOOR_TOLERANCE
+    else:
+        zs = za + FLOOR_TOLERANCE + rng.uniform(0.01, 1.0, n) * np.maximum(ha - FLOOR_TOLERANCE - hs, 0.0)
+    mode = rng.random(n)
+    beside = hard & (mode < 0.5)
+    side = rng.integers(0, 2, n)
+    sign = rng.choice([-1.0, 1.0], n)
+    half = np.where(side == 0, ax, ay)
+    rows = np.flatnonzero(beside)
+    offset[rows, side[rows]] = sign[rows] * (half[rows] + rng.uniform(0.0, 0.4, len(rows)))
+    if name == "on_shelf":
+        floor = hard & (mode >= 0.5) & (mode < 0.75)
+        zs[floor] = za[floor] + rng.uniform(-0.9, 0.9, int(floor.sum())) * FLOOR_TOLERANCE
+        out = hard & (mode >= 0.75)
+        zs[out] = za[out] + ha[out] - hs[out] + SUPPORT_TOLERANCE + rng.uniform(0.01, 0.25, int(out.sum()))
+    return offset, zs, np.zeros(n, dtype=bool)
+
+
+def _wall_sizes(rng: np.random.Generator, n: int) -> np.ndarray:
+    """Extents of wall boxes as ScanNet has them: 0.5-5 m long, 0.05-0.35 m thick, 0.9-2.8 m high. Shapes: (n, 3)"""
+    long, thin = rng.uniform(0.5, 5.0, n), rng.uniform(0.05, 0.35, n)
+    along_x = rng.random(n) < 0.5
+    return np.stack([np.where(along_x, long, thin), np.where(along_x, thin, long), rng.uniform(0.9, 2.8, n)], 1)
+
+
+def _against(rng, hard, sx, sy, ax, ay, hs, ha, za):
+    """The subject touching the anchor along one axis (a small gap, or overlapping a thick wall box
+    with its centre still outside), sharing the narrower side along the other, at overlapping heights.
+    Hard negatives: a gap just beyond ``AGAINST_GAP``, corners only, or heights apart."""
+    n = len(hard)
+    axis = rng.integers(0, 2, n)
+    sign = rng.choice([-1.0, 1.0], n)
+    s_along, a_along = np.where(axis == 0, sx, sy), np.where(axis == 0, ax, ay)
+    s_across, a_across = np.where(axis == 0, sy, sx), np.where(axis == 0, ay, ax)
+    gap = np.where(rng.random(n) < 0.3, 0.0, rng.uniform(-0.25, AGAINST_GAP * 0.95, n))
+    gap = np.maximum(gap, -0.8 * s_along)  # the centre stays outside the anchor
+    across = rng.uniform(-1.0, 1.0, n) * np.abs(a_across - s_across)
+    zs = np.where(rng.random(n) < 0.6, za + rng.uniform(-0.05, 0.05, n), rng.uniform(za - hs * 0.8, za + ha * 0.8))
+    mode = rng.random(n)
+    apart = hard & (mode < 0.4)
+    gap[apart] = AGAINST_GAP + rng.uniform(0.005, 0.3, int(apart.sum()))
+    corner = hard & (mode >= 0.4) & (mode < 0.7)
+    narrower = 2 * np.minimum(s_across, a_across)
+    shared = rng.uniform(0.0, 0.95 * AGAINST_FACE_SHARE, n) * narrower
+    across[corner] = (rng.choice([-1.0, 1.0], n) * (a_across + s_across - shared))[corner]
+    high = hard & (mode >= 0.7)
+    zs[high] = za[high] + ha[high] + rng.uniform(0.02, 0.5, int(high.sum()))
+    along = sign * (a_along + s_along + gap)
+    offset = np.where((axis == 0)[:, None], np.stack([along, across], 1), np.stack([across, along], 1))
+    return offset, zs, np.zeros(n, dtype=bool)
+
+
 # --------------------------------------------------------------------------- real and random pairs
 def _real(cfg: PosePairConfig, rng: np.random.Generator, stats: BoxStats, n: int, frame_p: np.ndarray) -> PosePairs:
     pick = rng.integers(len(stats.pair_subject), size=n) if n else np.zeros(0, dtype=np.int64)
@@ -491,7 +613,15 @@ def manifest(pairs: PosePairs, cfg: PosePairConfig, seed: int) -> dict[str, obje
         "version": DATA_SYNTH_VERSION,
         "seed": seed,
         "config": asdict(cfg),
-        "rules": {"SUPPORT_TOLERANCE": SUPPORT_TOLERANCE, "NEAR_DISTANCE": NEAR_DISTANCE},
+        "rules": {
+            "SUPPORT_TOLERANCE": SUPPORT_TOLERANCE,
+            "NEAR_DISTANCE": NEAR_DISTANCE,
+            "TABLE_MAX_HEIGHT": TABLE_MAX_HEIGHT,
+            "UNDER_CLEARANCE": UNDER_CLEARANCE,
+            "FLOOR_TOLERANCE": FLOOR_TOLERANCE,
+            "AGAINST_GAP": AGAINST_GAP,
+            "AGAINST_FACE_SHARE": AGAINST_FACE_SHARE,
+        },
         "frames": list(FRAMES),
         "sources": list(SOURCES),
         "counts": pairs.counts(),

@@ -141,7 +141,7 @@ def _ground(args: argparse.Namespace) -> int:
     vocabulary = SceneVocabulary.from_spec(spec)
     parsed = parse_query_with_report(args.query, args.parser, vocabulary, dsl=True if args.dsl else None)
     query = parsed.graph.star()
-    spatial = ovsg.SPATIAL_SCORERS.get(config.spatial_scorer)()
+    spatial = config.create_spatial_scorer()
     results = ovsg.Grounder(spec.build(ovsg.EncoderSet.from_config()), config, spatial).ground(query)
     if args.json:
         doc = {

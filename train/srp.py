@@ -1,9 +1,9 @@
 """Train the Spatial Relationship Predictor: ``python train/srp.py [overrides]`` (configs/srp/train.yaml).
 
 ``train(cfg)`` does the work and returns its metrics; ``main`` is the thin Hydra shell
-(``train.run.launch``). With no arguments this trains the default ``srp_base`` on one CPU thread,
+(``train.run.launch``). With no arguments this trains the default ``srp_base_v2`` on one CPU thread,
 evaluates it on the packaged held-out pose pairs with the held-out phrasings, and exports
-``checkpoints/srp/srp_base.safetensors`` and its card ``srp_base.json``. Lightning's resumable
+``checkpoints/srp/srp_base_v2.safetensors`` and its card ``srp_base_v2.json``. Lightning's resumable
 ``.ckpt`` files stay in the Hydra run folder (``outputs/``). ``python -m train.srp`` from the
 repository root is the same command.
 
@@ -11,7 +11,7 @@ Examples:
     python train/srp.py                                   # the default checkpoint
     python train/srp.py logger=csv trainer.max_epochs=2   # CSV logs instead of wandb
     python train/srp.py debug=fdr                         # one batch end to end, exports under outputs/
-    python train/srp.py -m experiment=srp_base model.hidden=64,128 debug=fdr   # a Hydra sweep
+    python train/srp.py -m experiment=srp_base_v2 model.hidden=64,128 debug=fdr   # a Hydra sweep
     python train/srp.py experiment=srp_clip encoder.pretrained=/path/to/clip.pt
 """
 

@@ -1,5 +1,5 @@
 # @package _global_
-# Train the Spatial Relationship Predictor: `python train/srp.py` runs exactly experiment srp_base.
+# Train the Spatial Relationship Predictor: `python train/srp.py` runs exactly experiment srp_base_v2.
 # Groups compose as in lightning-hydra-template; an experiment overrides only what differs. This folder
 # holds the SRP's own groups (data, model, encoder, experiment, debug); trainer, paths, logger, callbacks
 # and hydra are shared by every task and live in configs/ (the search path below).
@@ -26,7 +26,7 @@ hydra:
 # the task: configs/srp/, outputs/srp/, checkpoints/srp/
 task: srp
 # experiment name: the export goes to checkpoints/srp/<name>.safetensors (+ <name>.json)
-name: srp_base
+name: srp_base_v2
 tags: [srp]
 # never null: data, augmentation, initialisation and batch order all follow from it
 seed: 0
@@ -51,7 +51,7 @@ loss:
   margin_weight: 0.5
   margin_clip: 1.0
 eval:
-  # held-out evaluation pairs; null = the packaged ovsg/data/srp_eval_v1
+  # held-out evaluation pairs; null = the packaged ovsg/data/srp_eval_v2
   pairs: null
   # evaluate only the first N pairs (debug configs); null = all
   limit: null

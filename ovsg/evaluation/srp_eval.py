@@ -30,7 +30,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "(default: checkpoints/srp/srp_base.safetensors)",
     )
     parser.add_argument(
-        "--pairs", default=None, help="evaluation pose pairs folder (default: the packaged ovsg/data/srp_eval_v1)"
+        "--pairs", default=None, help="evaluation pose pairs folder (default: the packaged ovsg/data/srp_eval_v2)"
     )
     parser.add_argument(
         "--phrases", default=HELDOUT_TABLE, help=f"phrase table name or JSON path (default: {HELDOUT_TABLE})"

@@ -1,6 +1,6 @@
 """SRP accuracy and AUROC on held-out pose pairs with held-out phrasings: the computation, no printing.
 
-The evaluation pairs ship with ovsg (``ovsg/data/srp_eval_v1/``, written by
+The evaluation pairs ship with ovsg (``ovsg/data/srp_eval_v2/``, written by
 ``data_synth.pose_pairs`` from ScanNet VAL-scene statistics with a seed of its own);
 their labels are computed here, from the same geometric rules in the same frames,
 never read from a file and never produced by the SRP itself. Every pair is scored
@@ -25,7 +25,7 @@ from ovsg.spatial.frames import to_frame
 from ovsg.spatial.phrases import HELDOUT_TABLE, PhraseTable, load_phrase_table
 from ovsg.spatial.rules import BASE_RELATIONS, margin
 
-DEFAULT_PAIRS = Path(__file__).resolve().parent.parent / "data" / "srp_eval_v1"
+DEFAULT_PAIRS = Path(__file__).resolve().parent.parent / "data" / "srp_eval_v2"
 FRAMES = ("world", "anchor", "viewer")
 #: Decision threshold on the likelihood for accuracy.
 THRESHOLD = 0.5

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 
 from ovsg.scorers import SCORERS, ScorerParams
 from ovsg.spatial.frames import FrameName
-from ovsg.spatial.scorer import SPATIAL_SCORERS
+from ovsg.spatial.scorer import SPATIAL_SCORERS, SpatialScorer
 
 #: Settings that change what a ``MatchTable`` holds (the frame does not: distances stay distances);
 #: the engine records them in each table, and a learned scorer compares them with its training tables.
@@ -24,7 +24,11 @@ MATCH_TABLE_SETTINGS = (
 #: off (``GroundingConfig.ablate``, ``--ablate PART``) to measure its gain:
 #: query trees (anchors scored by their own relations), negated relations, attribute words
 #: (colour, size), names read against the scene's own labels, viewpoint frames, the polarity of
-#: abstract predicates, and furniture-true spatial relations.
+#: abstract predicates, and furniture-true spatial relations. Ablating ``furniture_relations`` builds
+#: the spatial scorer without them (``create_spatial_scorer``): the rules read ``CLASSIC_MARGINS``
+#: ("under" only below the anchor's bottom, "on" only on its top, "next to" by distance alone,
+#: "against" as "near") and the SRP loads the previous checkpoint ``srp_base``, trained on those,
+#: instead of the default ``srp_base_v2``; the GNN and every other part stay as they are.
 ABLATABLE_PARTS = (
     "trees",
     "negation",
@@ -98,6 +102,11 @@ class GroundingConfig:
         if part not in ABLATABLE_PARTS:
             raise ValueError(f"unknown grounding part {part!r}; the parts are: {', '.join(ABLATABLE_PARTS)}")
         return part not in self.ablate
+
+    def create_spatial_scorer(self) -> SpatialScorer:
+        """The configured spatial scorer, built by its class's ``SpatialScorer.create``: with the
+        furniture-true readings, or without them when ``furniture_relations`` is ablated."""
+        return SPATIAL_SCORERS.get(self.spatial_scorer).create(furniture=self.uses("furniture_relations"))
 
     def match_table_settings(self) -> dict[str, object]:
         """The settings recorded in every ``MatchTable`` (``MATCH_TABLE_SETTINGS``)."""

@@ -34,7 +34,7 @@ from ovsg.scorers.match_table import negated_pairs
 from ovsg.spatial.frames import WORLD_LOOK, look_for_anchor, to_frame
 from ovsg.spatial.keywords import UnknownPhraseError
 from ovsg.spatial.rules import between_fraction
-from ovsg.spatial.scorer import SPATIAL_SCORERS, SpatialScorer, is_comparative, pragmatic_log_prior
+from ovsg.spatial.scorer import SpatialScorer, is_comparative, pragmatic_log_prior
 from ovsg.spatial.superlatives import goodness, read_superlative
 
 log = logging.getLogger(__name__)
@@ -88,7 +88,7 @@ class Grounder:
         self.graph = graph
         self.config = config or GroundingConfig()
         self.scorer = SCORERS.get(self.config.method)
-        self.spatial = spatial_scorer or SPATIAL_SCORERS.get(self.config.spatial_scorer)()
+        self.spatial = spatial_scorer or self.config.create_spatial_scorer()
 
     # ----------------------------------------------------------------- public
     def ground(self, query: QueryGraph | str, top_k: int | None = None) -> list[GroundingResult]:

@@ -101,7 +101,7 @@ class SRPConfig:
     pose_scale: float = 2.0
     #: Outputs of the auxiliary head that regresses the base relations' signed margins (metres) from the
     #: pose feature: a dense training signal for the pose encoder; 0 = no such head.
-    margin_outputs: int = 9
+    margin_outputs: int = 10
     #: Sentences a phrase is set in before encoding (``phrase_features``), each with one ``{phrase}``;
     #: the default, the bare phrase, is how checkpoints without this field were trained.
     phrase_templates: tuple[str, ...] = (PHRASE_SLOT,)

@@ -21,6 +21,8 @@ DIRECTION_WORDS: dict[str, str] = _TABLES.take(
 )
 #: Words that name a vertical or containment relation.
 VERTICAL_WORDS: dict[str, str] = _TABLES.take("vertical_words", dict[str, Literal["above", "under", "on", "in"]])
+#: Words that name contact ("against the wall").
+CONTACT_WORDS: dict[str, str] = _TABLES.take("contact_words", dict[str, Literal["against"]])
 #: Words that name nearness.
 NEAR_WORDS = set(_TABLES.take("near_words", list[str]))
 #: Words that carry no relation of their own.
@@ -47,18 +49,23 @@ def base_relations_of(phrase: str) -> tuple[str, ...]:
         vertical -= {"on", "in"}
     if any(w in NEAR_WORDS for w in words):
         vertical -= {"in"}  # "in the vicinity of", "in proximity to"
-    near = {"near"} if any(w in NEAR_WORDS for w in words) and not (direction or vertical) else set()
-    found = direction | vertical | near
+    contact = {CONTACT_WORDS[w] for w in words if w in CONTACT_WORDS}
+    near = {"near"} if any(w in NEAR_WORDS for w in words) and not (direction or vertical or contact) else set()
+    found = direction | vertical | near | contact
     unknown = [
         w
         for w in words
-        if w not in DIRECTION_WORDS and w not in VERTICAL_WORDS and w not in NEAR_WORDS and w not in FILLER
+        if w not in DIRECTION_WORDS
+        and w not in VERTICAL_WORDS
+        and w not in CONTACT_WORDS
+        and w not in NEAR_WORDS
+        and w not in FILLER
     ]
     if not found or unknown:
         what = f"the word(s) {', '.join(repr(w) for w in unknown)}" if unknown else "no relation word"
         raise UnknownPhraseError(
             f"the geometric-rule scorer cannot read the spatial phrase {phrase!r} ({what}); it knows "
-            f"left/right/front/behind, on/in/above/under and near; use the SRP scorer for free wording"
+            f"left/right/front/behind, on/in/above/under, against and near; use the SRP scorer for free wording"
         )
     if {"left", "right"} <= found or {"front", "behind"} <= found or {"above", "under"} <= found:
         raise UnknownPhraseError(f"the spatial phrase {phrase!r} asserts opposite directions")

@@ -1,8 +1,9 @@
 """Versioned SRP phrase tables: each phrasing mapped to the base relations it asserts.
 
-A table is data (``ovsg/data/<name>.json``): ``srp_phrases_v1`` holds the 90 training
-phrasings, ``srp_phrases_heldout_v1`` the held-out ones that measure generalisation to
-new wording. A phrase is true of a pose pair iff ALL its base relations hold (rules.py).
+A table is data (``ovsg/data/<name>.json``): ``srp_phrases_v2`` holds the 97 training
+phrasings (``srp_phrases_v1``'s 90, which the previous SRP was trained on, and seven for
+"against"), ``srp_phrases_heldout_v1`` the held-out ones that measure generalisation to new
+wording. A phrase is true of a pose pair iff ALL its base relations hold (rules.py).
 Checkpoints record ``PhraseTable.hash``, so a model is never silently paired with a
 table it was not trained on.
 """
@@ -19,7 +20,7 @@ from ovsg.spatial.rules import BASE_RELATIONS
 
 DATA_DIR = Path(__file__).resolve().parent.parent / "data"
 #: The training table of the default SRP, and the held-out table ``ovsg eval srp`` uses.
-TRAIN_TABLE = "srp_phrases_v1"
+TRAIN_TABLE = "srp_phrases_v2"
 HELDOUT_TABLE = "srp_phrases_heldout_v1"
 
 

@@ -4,6 +4,15 @@
 boxes are expressed (see ``frames.py``: x right, y away from the speaker, z up).
 The sign is the ground truth for synthetic SRP labels and benchmark queries; the
 magnitude gives the geometric-rule scorer a soft, rankable score.
+
+The rules are *furniture-true*: they read boxes the way ScanNet annotates furniture, where a
+table's or desk's box reaches the floor, a bookcase's box encloses its shelves and what stands
+on them, and a wall is a thin tall box. So "under the desk" holds for a bin on the floor inside
+the desk's footprint, "on the shelf" for a book inside the bookcase's box above its floor,
+"next to" only for things side by side (not for what is under, on or inside the anchor), and
+"against" for things touching an anchor face to face. ``CLASSIC_MARGINS`` keeps the readings
+that ignored this ("under" only below the anchor's bottom, "on" only on its top), for the
+``furniture_relations`` ablation; the constants below were read off ScanNet train scenes.
 """
 
 from __future__ import annotations
@@ -19,7 +28,24 @@ SUPPORT_TOLERANCE = 0.08
 #: Boxes closer than this (m, closest points) are "near"; small, so "near" is not true of every pair.
 NEAR_DISTANCE = 0.3
 
-BASE_RELATIONS = ("left", "right", "front", "behind", "in", "on", "above", "under", "near")
+#: Anchors no taller than this (m) can have things standing under their top: tables, desks, benches
+#: (ScanNet train heights, p50 / p90: desk 0.83 / 1.31, table 0.76 / 0.94; bookshelf p50 1.83).
+TABLE_MAX_HEIGHT = 1.2
+#: A thing under a table's top ends at least this far (m) below it: the top's thickness and a gap
+#: (bins inside ScanNet desks' footprints end 0.3-0.7 m below the desk top; a pushed-in chair reaches it).
+UNDER_CLEARANCE = 0.15
+#: A thing whose bottom is within this (m) of its anchor's bottom stands on the floor the anchor stands
+#: on (bins under ScanNet desks: bottoms up to 0.13 m off the desk's); higher, inside the anchor's box,
+#: it rests on an inner surface: a shelf, a bed's mattress below its headboard (ScanNet books in
+#: bookshelves: bottoms anywhere from 0 to 0.9 of the height).
+FLOOR_TOLERANCE = 0.15
+#: "against": the facing sides at most this far apart (m); ScanNet wall boxes are 0.08-0.37 m thick
+#: and beds, desks, cabinets pushed to a wall overlap its box by 0.1-0.3 m, which also counts.
+AGAINST_GAP = 0.1
+#: "against": the boxes face each other over at least this share of the narrower one's side.
+AGAINST_FACE_SHARE = 0.5
+
+BASE_RELATIONS = ("left", "right", "front", "behind", "in", "on", "above", "under", "near", "against")
 #: Relations whose truth depends on the frame (the vertical ones and containment do not).
 DIRECTIONAL = ("left", "right", "front", "behind")
 
@@ -65,17 +91,51 @@ def _inside(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return np.minimum(centre_inside, smaller)
 
 
-def _on(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+def _vertical_overlap(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """> 0 when the height ranges of A and B overlap (by how much, m)."""
+    return np.minimum(a[:, 5] - b[:, 2], b[:, 5] - a[:, 2])
+
+
+def _on_top(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """A rests on B's top: its bottom at B's top, its centre over B's footprint."""
     resting = SUPPORT_TOLERANCE - np.abs(a[:, 2] - b[:, 5])
     return np.minimum(resting, _center_in_footprint(a, b))
+
+
+def _on_shelf(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """A stands on a surface inside B's box: centre over its footprint, bottom raised off B's bottom,
+    top within B's. A bookcase's box holds its shelves, so a book on a shelf is inside it, not on
+    its top; the floor tolerance keeps what stands on the floor under a desk from being "on" the desk."""
+    raised = a[:, 2] - (b[:, 2] + FLOOR_TOLERANCE)
+    below_top = b[:, 5] + SUPPORT_TOLERANCE - a[:, 5]
+    return np.minimum.reduce([_center_in_footprint(a, b), raised, below_top])
+
+
+def _on(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    return np.maximum(_on_top(a, b), _on_shelf(a, b))
 
 
 def _above(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return np.minimum(a[:, 2] - b[:, 5] + SUPPORT_TOLERANCE, _footprint_overlap(a, b))
 
 
-def _under(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+def _below(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """A lies below B's bottom, footprints overlapping (a box under a hanging lamp, a bin under a shelf board)."""
     return np.minimum(b[:, 2] - a[:, 5] + SUPPORT_TOLERANCE, _footprint_overlap(a, b))
+
+
+def _under_top(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """A stands under B's top: on the floor B stands on, centre inside B's footprint, ending
+    ``UNDER_CLEARANCE`` below B's top, and B is table-high. ScanNet table and desk boxes reach the
+    floor, so what is under a desk is inside its box, never below its bottom."""
+    same_floor = FLOOR_TOLERANCE - np.abs(a[:, 2] - b[:, 2])
+    clear = b[:, 5] - UNDER_CLEARANCE - a[:, 5]
+    table_high = TABLE_MAX_HEIGHT - (b[:, 5] - b[:, 2])
+    return np.minimum.reduce([_center_in_footprint(a, b), same_floor, clear, table_high])
+
+
+def _under(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    return np.maximum(_below(a, b), _under_top(a, b))
 
 
 #: Weight of the centre distance in ``proximity``: it only tells apart boxes that touch.
@@ -92,8 +152,35 @@ def proximity(subject: np.ndarray, anchor: np.ndarray) -> np.ndarray:
     return box_gap(subject, anchor) + CENTRE_TIEBREAK * np.linalg.norm(centers(subject) - centers(anchor), axis=-1)
 
 
-def _near(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+def _near_gap(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return NEAR_DISTANCE - box_gap(a, b)
+
+
+def _beside(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """> 0 unless one box's centre is over the other's footprint at overlapping heights (under, in or
+    on it with the boxes interlocking): a bin under the desk is under it, not next to it."""
+    over = np.maximum(_center_in_footprint(a, b), _center_in_footprint(b, a))
+    return np.maximum(-over, SUPPORT_TOLERANCE - _vertical_overlap(a, b))
+
+
+def _near(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Close (``NEAR_DISTANCE``) and side by side: "next to the desk" is the bin beside it."""
+    return np.minimum(_near_gap(a, b), _beside(a, b))
+
+
+def _against(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """A touches B face to face: along one horizontal axis the facing sides are at most
+    ``AGAINST_GAP`` apart (or overlap, as furniture overlaps a thick wall box), along the other the
+    boxes share ``AGAINST_FACE_SHARE`` of the narrower side (a bed's head along the wall, not its
+    corner), the heights overlap, and A's centre is outside B's footprint (beside it, not in it).
+    Boxes are axis-aligned in the pair's frame, so the faces that touch are parallel there."""
+    best = np.full(len(a), -np.inf)
+    for k, j in ((0, 1), (1, 0)):
+        gap = np.maximum(a[:, k] - b[:, 3 + k], b[:, k] - a[:, 3 + k])
+        shared = np.minimum(a[:, 3 + j], b[:, 3 + j]) - np.maximum(a[:, j], b[:, j])
+        narrower = np.minimum(a[:, 3 + j] - a[:, j], b[:, 3 + j] - b[:, j])
+        best = np.maximum(best, np.minimum(AGAINST_GAP - gap, shared - AGAINST_FACE_SHARE * narrower))
+    return np.minimum.reduce([best, _vertical_overlap(a, b), -_center_in_footprint(a, b)])
 
 
 MARGINS: dict[str, Margin] = {
@@ -106,18 +193,31 @@ MARGINS: dict[str, Margin] = {
     "above": _above,
     "under": _under,
     "near": _near,
+    "against": _against,
+}
+#: The readings before furniture-true relations (the ``furniture_relations`` ablation): "on" only on
+#: the anchor's top, "under" only below its bottom, "near" by distance alone, "against" read as "near".
+CLASSIC_MARGINS: dict[str, Margin] = {
+    **MARGINS,
+    "on": _on_top,
+    "under": _below,
+    "near": _near_gap,
+    "against": _near_gap,
 }
 
 
-def margin(relation: str, subject: np.ndarray, anchor: np.ndarray) -> np.ndarray:
+def margin(relation: str, subject: np.ndarray, anchor: np.ndarray, furniture: bool = True) -> np.ndarray:
     """Signed margin (m) of "subject <relation> anchor"; > 0 where it holds.
+
+    ``furniture=False`` reads the classic rules (``CLASSIC_MARGINS``), for the ablation.
 
     Shapes:
         subject: (M, 6), anchor: (M, 6) in one frame -> (M,)
     """
     if relation not in MARGINS:
         raise ValueError(f"unknown base relation {relation!r}; choose one of: {', '.join(BASE_RELATIONS)}")
-    return MARGINS[relation](np.atleast_2d(subject), np.atleast_2d(anchor))
+    table = MARGINS if furniture else CLASSIC_MARGINS
+    return table[relation](np.atleast_2d(subject), np.atleast_2d(anchor))
 
 
 def lateral_margin(relation: str, subject: np.ndarray, anchor: np.ndarray) -> np.ndarray:

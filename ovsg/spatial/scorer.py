@@ -47,6 +47,13 @@ class SpatialScorer(ABC):
     def check_phrase(self, phrase: str) -> None:
         """Raise ``ValueError`` early when the scorer cannot read ``phrase`` at all."""
 
+    @classmethod
+    def create(cls, furniture: bool = True) -> SpatialScorer:
+        """The scorer as the engine builds it: with its furniture-true readings of "under", "on",
+        "next to" and "against" (``rules.MARGINS``), or, for the ``furniture_relations`` ablation,
+        without them (``rules.CLASSIC_MARGINS``, or a model trained on those)."""
+        return cls()
+
 
 SPATIAL_SCORERS: Registry[type[SpatialScorer]] = Registry("spatial scorer")
 SPATIAL_SCORERS.add_lazy("srp", "ovsg.spatial.srp_scorer")  # the trained SRP; torch loads only when it is built
@@ -101,20 +108,30 @@ class GeometricRuleScorer(SpatialScorer):
 
     Each asserted base relation contributes ``sigmoid(margin / temperature)``, times
     ``pragmatic_log_prior``'s preferences (the anchor's strip over its diagonals for a lone
-    direction; the nearer of two anchors for a directional or "near" phrase).
+    direction; the nearer of two anchors for a directional or "near" phrase). ``furniture=False``
+    reads the classic margins (``rules.CLASSIC_MARGINS``), for the ablation.
     """
 
     name = "rules"
     pragmatic = True
 
     def __init__(
-        self, temperature: float = 0.05, proximity_scale: float = 3.0, lateral_temperature: float = 0.2
+        self,
+        temperature: float = 0.05,
+        proximity_scale: float = 3.0,
+        lateral_temperature: float = 0.2,
+        furniture: bool = True,
     ) -> None:
         if min(temperature, proximity_scale, lateral_temperature) <= 0:
             raise ValueError("temperature, proximity_scale and lateral_temperature must be positive")
+        self.furniture = furniture
         self.temperature = temperature
         self.lateral_temperature = lateral_temperature
         self.proximity_scale = proximity_scale
+
+    @classmethod
+    def create(cls, furniture: bool = True) -> GeometricRuleScorer:
+        return cls(furniture=furniture)
 
     def check_phrase(self, phrase: str) -> None:
         base_relations_of(phrase)
@@ -125,5 +142,5 @@ class GeometricRuleScorer(SpatialScorer):
     def log_score(self, phrase: str, subject: np.ndarray, anchor: np.ndarray) -> np.ndarray:
         log_p = np.zeros(len(subject))
         for rel in base_relations_of(phrase):
-            log_p += log_expit(margin(rel, subject, anchor) / self.temperature)
+            log_p += log_expit(margin(rel, subject, anchor, self.furniture) / self.temperature)
         return log_p + pragmatic_log_prior(phrase, subject, anchor, self.lateral_temperature, self.proximity_scale)

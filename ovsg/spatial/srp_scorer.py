@@ -1,6 +1,6 @@
 """The trained Spatial Relationship Predictor behind the ``SpatialScorer`` interface.
 
-``SRPScorer()`` loads the committed default checkpoint (``checkpoints/srp/srp_base.safetensors``),
+``SRPScorer()`` loads the committed default checkpoint (``checkpoints/srp/srp_base_v2.safetensors``),
 builds the text encoder its card names, and refuses a checkpoint whose encoder,
 feature dimension or phrase table differ from what this installation has. A phrase
 is encoded once and cached; a batch of pose pairs is one forward pass. torch is
@@ -26,8 +26,12 @@ log = logging.getLogger(__name__)
 
 #: Log-likelihood below which comparative SRP scores are tied (p = 0.001): a clearly false pair.
 LOG_FLOOR = float(np.log(1e-3))
-#: The exported default SRP (srp_base.safetensors + its srp_base.json card), committed with the repository.
-DEFAULT_CHECKPOINT = PACKAGED_CHECKPOINTS / "srp" / "srp_base.safetensors"
+#: The exported default SRP (srp_base_v2.safetensors + its card), committed with the repository: trained
+#: on pose pairs labelled by the furniture-true rules (``rules.MARGINS``) and phrase table v2 ("against").
+DEFAULT_CHECKPOINT = PACKAGED_CHECKPOINTS / "srp" / "srp_base_v2.safetensors"
+#: The previous default, kept as it was exported: trained on the classic rules (``rules.CLASSIC_MARGINS``)
+#: and phrase table v1; the ``furniture_relations`` ablation loads it.
+CLASSIC_CHECKPOINT = PACKAGED_CHECKPOINTS / "srp" / "srp_base.safetensors"
 
 
 def canonical_phrase(phrase: str) -> str:
@@ -68,6 +72,10 @@ class SRPScorer(SpatialScorer):
         encoder = create_encoder(spec["name"], **{k: str(v) for k, v in options.items()})
         check_card(card, encoder, weights)
         self._setup(load(weights), encoder, card, weights, threads)
+
+    @classmethod
+    def create(cls, furniture: bool = True) -> SRPScorer:
+        return cls(DEFAULT_CHECKPOINT if furniture else CLASSIC_CHECKPOINT)
 
     @classmethod
     def from_model(

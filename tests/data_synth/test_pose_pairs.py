@@ -129,7 +129,7 @@ def test_write_and_read_back_with_manifest(tmp_path: Path, stats) -> None:
 
 
 def test_packaged_eval_set_matches_its_manifest() -> None:
-    folder = Path(__file__).resolve().parents[2] / "ovsg" / "data" / "srp_eval_v1"
+    folder = Path(__file__).resolve().parents[2] / "ovsg" / "data" / "srp_eval_v2"
     manifest = json.loads((folder / "manifest.json").read_text())
     assert manifest["config"]["split"] == "val"  # ScanNet VAL statistics, never the training scenes
     back = read_back(folder / "pairs.safetensors")

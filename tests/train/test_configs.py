@@ -19,7 +19,7 @@ from train.run import CONFIG_DIR, ROOT, arch_config, check_export_sha, compose, 
 TASKS = ("srp", "gnn")
 EXPERIMENTS = [(t, p.stem) for t in TASKS for p in sorted((CONFIG_DIR / t / "experiment").glob("*.yaml"))]
 DEBUGS = [(t, p.stem) for t in TASKS for p in sorted((CONFIG_DIR / t / "debug").glob("*.yaml"))]
-BASE = {"srp": "srp_base", "gnn": "gnn_base"}
+BASE = {"srp": "srp_base_v2", "gnn": "gnn_base"}
 #: CLIP runs need a local checkpoint; composing only needs the key to be set.
 CLIP_OVERRIDES = ["encoder.pretrained=/nonexistent/ViT-B-32.pt"]
 
@@ -68,7 +68,7 @@ def test_experiments_compose_and_instantiate(task: str, experiment: str, tmp_pat
     assert trainer.max_epochs == cfg.trainer.max_epochs
 
 
-@pytest.mark.parametrize(("task", "wrong"), [("srp", "gnn_base"), ("gnn", "srp_base")])
+@pytest.mark.parametrize(("task", "wrong"), [("srp", "gnn_base"), ("gnn", "srp_base_v2")])
 def test_another_tasks_experiment_fails_at_compose_time(task: str, wrong: str, tmp_path: Path) -> None:
     with pytest.raises(MissingConfigException, match=f"Could not find 'experiment/{wrong}'") as err:
         compose_in(task, [f"experiment={wrong}"], tmp_path)

@@ -106,10 +106,10 @@ def test_multirun_sweep(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None
     its own run folder, each card recording its job's override."""
     from train.srp import main
 
-    argv = ["-m", "experiment=srp_base", "model.hidden=32,64", "debug=fdr", "eval.limit=128", *DATA]
+    argv = ["-m", "experiment=srp_base_v2", "model.hidden=32,64", "debug=fdr", "eval.limit=128", *DATA]
     monkeypatch.setattr(sys, "argv", ["srp.py", *argv, f"hydra.sweep.dir={tmp_path}"])
     main()
-    docs = [json.loads(c.read_text()) for c in sorted(tmp_path.glob("*/srp_base.json"))]
+    docs = [json.loads(c.read_text()) for c in sorted(tmp_path.glob("*/srp_base_v2.json"))]
     assert [d["model"]["hidden"] for d in docs] == [32, 64]
     assert [d["recipe"]["overrides"][1] for d in docs] == ["model.hidden=32", "model.hidden=64"]
 

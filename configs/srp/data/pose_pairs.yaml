@@ -9,7 +9,7 @@ val_batch_size: 1024
 data_root: null
 # scannet (ScanNet TRAIN-scene statistics) or builtin (a small hand table, tests only)
 box_stats: scannet
-phrase_table: srp_phrases_v1
+phrase_table: srp_phrases_v2
 # excluded from word-drop variants, so that no held-out phrasing is ever trained on
 heldout_table: srp_phrases_heldout_v1
 # fields of data_synth.pose_pairs.PosePairConfig

@@ -13,11 +13,11 @@ from ovsg.spatial.rules import BASE_RELATIONS
 
 def test_training_table() -> None:
     table = load_phrase_table(TRAIN_TABLE)
-    assert table.version == 1 and table.note
-    assert len(table) == 90
+    assert table.version == 2 and table.note
+    assert len(table) == 97
     combos = table.combinations()
     assert len(combos) >= 20
-    for single in ("left", "right", "front", "behind", "in", "on", "above", "under", "near"):
+    for single in BASE_RELATIONS:
         assert (single,) in combos
     for pair in (("front", "left"), ("behind", "left"), ("front", "right"), ("behind", "right")):
         assert pair in combos
