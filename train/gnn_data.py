@@ -52,7 +52,6 @@ def _tables(config: GNNDataConfig, buildings: int, seed: int, workers_log: str) 
     from ovsg.parsing.base import create_parser
     from ovsg.parsing.vocabulary import SceneVocabulary
     from ovsg.scenes.scannet import ScanNetScenes
-    from ovsg.spatial.scorer import SPATIAL_SCORERS
 
     for name in ("ovsg.parsing", "ovsg.encoders", "ovsg.grounding", "ovsg.query"):
         logging.getLogger(name).setLevel(logging.ERROR)
@@ -61,7 +60,7 @@ def _tables(config: GNNDataConfig, buildings: int, seed: int, workers_log: str) 
     em = EmulatedConfig(seed=seed, split="train", buildings=buildings, queries_per_building=config.queries_per_building)
     data = generate(em, np.random.default_rng(em.seed), ScanNetScenes(config.data_root))
     encoders = EncoderSet.from_config()
-    spatial = SPATIAL_SCORERS.get(config.spatial_scorer)()
+    spatial = grounding_config(config).create_spatial_scorer()
     parser = create_parser(config.parser) if config.parser != "oracle" else None
     out: list[dict[str, Any]] = []
     stats = {"queries": 0, "not_parsed": 0, "no_candidates": 0, "target_missed": 0}
@@ -102,15 +101,18 @@ def grounding_config(config: GNNDataConfig) -> Any:
 
 
 def tables_fingerprint(config: GNNDataConfig) -> str:
-    """Hash of what shapes a MatchTable: the grounding config and the source of the engine and spatial code.
+    """Hash of what shapes a MatchTable: the grounding config, the source of the engine, spatial and
+    parsing code, the word tables they read and the SRP cards (a retrained SRP has a new card).
 
     The cache must not outlive a change of edge distances (e.g. a new relative reading of relations).
     """
     import ovsg
+    from ovsg.resources import PACKAGED_CHECKPOINTS
 
     root = Path(ovsg.__file__).resolve().parent
     h = hashlib.sha1(json.dumps(asdict(grounding_config(config)), sort_keys=True, default=str).encode())
-    for path in sorted([*root.glob("grounding/*.py"), *root.glob("spatial/*.py"), *root.glob("parsing/*.py")]):
+    code = [*root.glob("grounding/*.py"), *root.glob("spatial/*.py"), *root.glob("parsing/*.py")]
+    for path in sorted([*code, *root.glob("data/*.json"), *Path(PACKAGED_CHECKPOINTS).glob("srp/*.json")]):
         h.update(path.read_bytes())
     return h.hexdigest()[:12]
 

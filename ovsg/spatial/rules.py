@@ -7,11 +7,11 @@ magnitude gives the geometric-rule scorer a soft, rankable score.
 
 The rules are *furniture-true*: they read boxes the way ScanNet annotates furniture, where a
 table's or desk's box reaches the floor, a bookcase's box encloses its shelves and what stands
-on them, and a wall is a thin tall box. So "under the desk" holds for a bin on the floor inside
-the desk's footprint, "on the shelf" for a book inside the bookcase's box above its floor,
-"next to" only for things side by side (not for what is under, on or inside the anchor), and
-"against" for things touching an anchor face to face. ``CLASSIC_MARGINS`` keeps the readings
-that ignored this ("under" only below the anchor's bottom, "on" only on its top), for the
+on them, and a wall is a thin tall box. So "in front of the desk" holds for the chair pulled in
+under its front edge, "under the desk" for a bin on the floor inside the desk's footprint, "on
+the shelf" for a book inside the bookcase's box above its floor, "next to" only for things side
+by side (not for what is under, on or inside the anchor), and "against" for things touching an
+anchor face to face. ``CLASSIC_MARGINS`` keeps the readings that ignored this, for the
 ``furniture_relations`` ablation; the constants below were read off ScanNet train scenes.
 """
 
@@ -66,20 +66,50 @@ def _center_in_footprint(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return np.minimum.reduce([c[:, 0] - b[:, 0], b[:, 3] - c[:, 0], c[:, 1] - b[:, 1], b[:, 4] - c[:, 1]])
 
 
-def _left(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+def _left_of_face(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return b[:, 0] - centers(a)[:, 0]
 
 
-def _right(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+def _right_of_face(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return centers(a)[:, 0] - b[:, 3]
 
 
-def _front(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+def _front_of_face(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return b[:, 1] - centers(a)[:, 1]
 
 
-def _behind(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+def _behind_face(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return centers(a)[:, 1] - b[:, 4]
+
+
+def _tucked(a: np.ndarray, b: np.ndarray, axis: int, sign: int) -> np.ndarray:
+    """A is pushed in under B's edge on one side: it sticks out past B's face there (by more than
+    ``SUPPORT_TOLERANCE``), its centre is on that half of B, and it stands lower than B's top (not
+    resting on it). Chairs at ScanNet desks
+    with a known front: of the nearest chair within 1.5 m, 26% have their centre beyond the desk's
+    front face and 54% are pulled in this way; of the things resting on a desk's top, none count."""
+    ca, cb = centers(a)[:, axis], centers(b)[:, axis]
+    if sign < 0:
+        out, half = b[:, axis] - a[:, axis], cb - ca
+    else:
+        out, half = a[:, 3 + axis] - b[:, 3 + axis], ca - cb
+    return np.minimum.reduce([out - SUPPORT_TOLERANCE, half, b[:, 5] - SUPPORT_TOLERANCE - a[:, 2]])
+
+
+def _left(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    return np.maximum(_left_of_face(a, b), _tucked(a, b, 0, -1))
+
+
+def _right(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    return np.maximum(_right_of_face(a, b), _tucked(a, b, 0, 1))
+
+
+def _front(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    return np.maximum(_front_of_face(a, b), _tucked(a, b, 1, -1))
+
+
+def _behind(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    return np.maximum(_behind_face(a, b), _tucked(a, b, 1, 1))
 
 
 def _inside(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -195,10 +225,15 @@ MARGINS: dict[str, Margin] = {
     "near": _near,
     "against": _against,
 }
-#: The readings before furniture-true relations (the ``furniture_relations`` ablation): "on" only on
-#: the anchor's top, "under" only below its bottom, "near" by distance alone, "against" read as "near".
+#: The readings before furniture-true relations (the ``furniture_relations`` ablation): a direction
+#: only past the anchor's face, "on" only on its top, "under" only below its bottom, "near" by
+#: distance alone, "against" read as "near".
 CLASSIC_MARGINS: dict[str, Margin] = {
     **MARGINS,
+    "left": _left_of_face,
+    "right": _right_of_face,
+    "front": _front_of_face,
+    "behind": _behind_face,
     "on": _on_top,
     "under": _below,
     "near": _near_gap,

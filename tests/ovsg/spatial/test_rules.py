@@ -64,9 +64,16 @@ def test_front_means_smaller_y() -> None:
     assert m("behind", near_viewer, ANCHOR) < 0
 
 
-def test_side_by_side_boxes_are_neither_left_nor_right() -> None:
-    overlapping = box((0.3, 0.0, 0.5))  # centre inside the anchor's x range
-    assert m("left", overlapping, ANCHOR) < 0 and m("right", overlapping, ANCHOR) < 0
+def test_overlapping_boxes_are_on_the_side_they_stick_out_of() -> None:
+    """Classic rules: a centre inside the anchor's x range is neither left nor right. Furniture-true,
+    a box pushed in under the anchor's right edge (sticking out 0.3 m, centre on the right half) is
+    right of it, as a chair pulled in under a desk's front is in front of it; never left of it."""
+    overlapping = box((0.3, 0.0, 0.5))
+    assert margin("left", overlapping, ANCHOR, furniture=False)[0] < 0
+    assert margin("right", overlapping, ANCHOR, furniture=False)[0] < 0
+    assert m("right", overlapping, ANCHOR) > 0 > m("left", overlapping, ANCHOR)
+    resting_on_top = box((0.45, 0.0, 1.05), (0.3, 0.3, 0.1))  # sticks out, but stands on the top
+    assert m("right", resting_on_top, ANCHOR) < 0
 
 
 def test_cup_on_table() -> None:
