@@ -1,5 +1,5 @@
 # @package _global_
-# Train the Spatial Relationship Predictor: `python train/srp.py` runs exactly experiment srp_base_v2.
+# Train the Spatial Relationship Predictor: `python train/srp.py` runs experiment srp_base_v2 (the default below).
 # Groups compose as in lightning-hydra-template; an experiment overrides only what differs. This folder
 # holds the SRP's own groups (data, model, encoder, experiment, debug); trainer, paths, logger, callbacks
 # and hydra are shared by every task and live in configs/ (the search path below).
@@ -13,7 +13,7 @@ defaults:
   - trainer: cpu
   - paths: default
   - hydra: default
-  - experiment: null
+  - experiment: srp_base_v2
   # machine-specific overrides (configs/local/ is gitignored)
   - optional local: default
   # debugging: debug=fdr (one batch end to end), debug=limit

@@ -4,3 +4,9 @@
 name: srp_base_v2
 tags: [srp, minilm]
 seed: 0
+# the furniture-true labels (under a table's top, on a shelf, against, pushed in under an edge) are
+# harder to learn than the classic ones: 7 epochs on 360k pairs (5 on 300k gave 97.88% held-out)
+trainer:
+  max_epochs: 7
+data:
+  n_train: 360000
