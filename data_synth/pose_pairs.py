@@ -56,6 +56,7 @@ from ovsg.spatial.rules import (
     BASE_RELATIONS,
     FLOOR_TOLERANCE,
     NEAR_DISTANCE,
+    SHELF_UPPER_SHARE,
     SUPPORT_TOLERANCE,
     TABLE_MAX_HEIGHT,
     UNDER_CLEARANCE,
@@ -494,7 +495,8 @@ def _furniture_sizes(rng: np.random.Generator, name: str, hard: np.ndarray, real
 
     "under_top": a table or desk (0.4 m to ``TABLE_MAX_HEIGHT`` high; a share of hard negatives
     taller, as a cabinet) and a real object's footprint below its top (some reaching it);
-    "on_shelf": a bookcase or shelf box (0.3-0.7 m deep, 0.6-2.4 m high) and a small object.
+    "on_shelf": a bookcase or shelf box (0.3-0.7 m deep, 0.6-2.4 m high) and a small object that
+    fits in its upper part.
     Shapes: hard (n,) bool, real (n, 3) real extents -> (n, 3), (n, 3)
     """
     n = len(hard)
@@ -512,22 +514,23 @@ def _furniture_sizes(rng: np.random.Generator, name: str, hard: np.ndarray, real
     else:
         anchor = np.stack([rng.uniform(0.5, 2.5, n), rng.uniform(0.25, 0.7, n), rng.uniform(0.6, 2.4, n)], 1)
         height = np.minimum(real[:, 2], rng.uniform(0.05, 0.45, n))
-        height = np.minimum(height, anchor[:, 2] - FLOOR_TOLERANCE - 0.02)
+        height = np.minimum(height, anchor[:, 2] * (1 - SHELF_UPPER_SHARE) - 0.02)
     footprint = np.minimum(real[:, :2], 0.9 * anchor[:, :2])
     subject = np.concatenate([footprint, np.maximum(height, 0.02)[:, None]], axis=1)
     return subject, anchor
 
 
 def _furniture(rng, name, hard, sx, sy, ax, ay, hs, ha, za):
-    """ "under_top": the subject on the anchor's floor inside its footprint; "on_shelf": on an inner
+    """ "under_top": the subject on the anchor's floor inside its footprint; "on_shelf": on an upper
     shelf of the anchor's box. Hard negatives: the centre just off the footprint (beside the table or
-    bookcase), or (on_shelf) standing on the box's floor or sticking out of its top."""
+    bookcase), or (on_shelf) on a shelf in the lower part of the box or sticking out of its top."""
     n = len(hard)
     offset = np.stack([rng.uniform(-0.9, 0.9, n) * ax, rng.uniform(-0.9, 0.9, n) * ay], axis=1)
     if name == "under_top":
         zs = za + rng.uniform(-0.9, 0.9, n) * FLOOR_TOLERANCE
     else:
-        zs = za + FLOOR_TOLERANCE + rng.uniform(0.01, 1.0, n) * np.maximum(ha - FLOOR_TOLERANCE - hs, 0.0)
+        floor = np.maximum(FLOOR_TOLERANCE, SHELF_UPPER_SHARE * ha)
+        zs = za + floor + rng.uniform(0.01, 1.0, n) * np.maximum(ha - floor - hs, 0.0)
     mode = rng.random(n)
     beside = hard & (mode < 0.5)
     side = rng.integers(0, 2, n)
@@ -536,8 +539,8 @@ def _furniture(rng, name, hard, sx, sy, ax, ay, hs, ha, za):
     rows = np.flatnonzero(beside)
     offset[rows, side[rows]] = sign[rows] * (half[rows] + rng.uniform(0.0, 0.4, len(rows)))
     if name == "on_shelf":
-        floor = hard & (mode >= 0.5) & (mode < 0.75)
-        zs[floor] = za[floor] + rng.uniform(-0.9, 0.9, int(floor.sum())) * FLOOR_TOLERANCE
+        low = hard & (mode >= 0.5) & (mode < 0.75)
+        zs[low] = za[low] + rng.uniform(0.0, 0.98, int(low.sum())) * SHELF_UPPER_SHARE * ha[low]
         out = hard & (mode >= 0.75)
         zs[out] = za[out] + ha[out] - hs[out] + SUPPORT_TOLERANCE + rng.uniform(0.01, 0.25, int(out.sum()))
     return offset, zs, np.zeros(n, dtype=bool)
@@ -619,6 +622,7 @@ def manifest(pairs: PosePairs, cfg: PosePairConfig, seed: int) -> dict[str, obje
             "TABLE_MAX_HEIGHT": TABLE_MAX_HEIGHT,
             "UNDER_CLEARANCE": UNDER_CLEARANCE,
             "FLOOR_TOLERANCE": FLOOR_TOLERANCE,
+            "SHELF_UPPER_SHARE": SHELF_UPPER_SHARE,
             "AGAINST_GAP": AGAINST_GAP,
             "AGAINST_FACE_SHARE": AGAINST_FACE_SHARE,
         },

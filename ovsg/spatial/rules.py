@@ -39,6 +39,11 @@ UNDER_CLEARANCE = 0.15
 #: it rests on an inner surface: a shelf, a bed's mattress below its headboard (ScanNet books in
 #: bookshelves: bottoms anywhere from 0 to 0.9 of the height).
 FLOOR_TOLERANCE = 0.15
+#: "On" a shelf is on one in the upper part of the anchor's box: a thing inside it whose bottom is
+#: below this share of its height is in it, not on it (a pillow on a couch's seat, books on a
+#: bookcase's lowest shelves), which keeps the top-surface reading where the two meet: Sr3D calls
+#: the pillow on a couch's back "supported by" it and the one on its seat not.
+SHELF_UPPER_SHARE = 0.5
 #: "against": the facing sides at most this far apart (m); ScanNet wall boxes are 0.08-0.37 m thick
 #: and beds, desks, cabinets pushed to a wall overlap its box by 0.1-0.3 m, which also counts.
 AGAINST_GAP = 0.1
@@ -133,12 +138,17 @@ def _on_top(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 
 
 def _on_shelf(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """A stands on a surface inside B's box: centre over its footprint, bottom raised off B's bottom,
-    top within B's. A bookcase's box holds its shelves, so a book on a shelf is inside it, not on
-    its top; the floor tolerance keeps what stands on the floor under a desk from being "on" the desk."""
-    raised = a[:, 2] - (b[:, 2] + FLOOR_TOLERANCE)
+    """A stands on a surface in the upper part of B's box: centre over its footprint, bottom in the
+    upper ``SHELF_UPPER_SHARE`` of B's height (and off its floor), top within B's. A bookcase's box
+    holds its shelves and a desk's its hutch, so a book on a shelf or a keyboard on a desk under a
+    hutch is inside the box, not on its top; what stands on the floor under a desk is not "on" it."""
+    floor = np.maximum(FLOOR_TOLERANCE, SHELF_UPPER_SHARE * (b[:, 5] - b[:, 2]))
+    raised = a[:, 2] - (b[:, 2] + floor)
     below_top = b[:, 5] + SUPPORT_TOLERANCE - a[:, 5]
-    return np.minimum.reduce([_center_in_footprint(a, b), raised, below_top])
+    # the shelf itself is not in the box, so this reading is never surer than resting on a seen top:
+    # at most half of ``_on_top``'s largest margin, and a thing on the top outranks one inside
+    surest = SUPPORT_TOLERANCE / 2
+    return np.minimum.reduce([_center_in_footprint(a, b), raised, below_top, np.full(len(a), surest)])
 
 
 def _on(a: np.ndarray, b: np.ndarray) -> np.ndarray:
