@@ -21,6 +21,7 @@ from ovsg.grounding.config import (
     add_method_argument,
     add_spatial_scorer_argument,
 )
+from ovsg.grounding.documents import ground_document, parse_document
 from ovsg.parsing import PARSERS, SceneVocabulary, parse_query, parse_query_with_report
 
 log = logging.getLogger("ovsg")
@@ -32,12 +33,26 @@ EVAL_COMMANDS: dict[str, str] = {
     "emulated": "ovsg.evaluation.emulated",
     "srp": "ovsg.evaluation.srp_eval",
 }
+#: Other commands that live in their own modules, built the same way (``add_arguments``, ``run``).
+COMMANDS: dict[str, str] = {"serve": "ovsg.serve.command"}
 
 
 def _add_scene_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("scene", metavar="SCENE", help="scene JSON file, scannet:<scene_id>, or 'demo'")
     p.add_argument(
         "--data-root", default=None, help="folder holding scannet/ (default: $OVSG_DATA_ROOT or ../shared/data)"
+    )
+
+
+def _add_batch_args(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--queries",
+        metavar="FILE",
+        default=None,
+        help="ground every query of FILE (text: one a line; JSONL: 'query' and optional 'id') instead of QUERY",
+    )
+    p.add_argument(
+        "-o", "--output", default=None, help="with --queries: write the JSONL results here (default: stdout)"
     )
 
 
@@ -55,8 +70,10 @@ def build_parser() -> argparse.ArgumentParser:
     ground.add_argument(
         "query",
         metavar="QUERY",
+        nargs="?",
         help="the query in English ('the cup on the table') or the DSL ('target @ cup; cup -- on -- table')",
     )
+    _add_batch_args(ground)
     ground.add_argument("--dsl", action="store_true", help="read the query as DSL (default: when it has 'target @')")
     ground.add_argument("--parser", default="offline", choices=PARSERS.names(), help="English query parser")
     add_method_argument(ground)
@@ -92,6 +109,16 @@ def build_parser() -> argparse.ArgumentParser:
     bench.add_argument("--seed", type=int, default=0)
     bench.add_argument("--data-root", default=None, help="for the ScanNet scene row (skipped when the data is absent)")
     bench.add_argument("--json", action="store_true")
+    bench.add_argument(
+        "--serve", action="store_true", help="measure `ovsg serve` over HTTP instead (latency and throughput)"
+    )
+    bench.add_argument(
+        "--clients", type=int, nargs="+", default=[1, 4, 16], help="with --serve: numbers of concurrent clients"
+    )
+
+    for name, module_name in COMMANDS.items():
+        module = importlib.import_module(module_name)
+        module.add_arguments(sub.add_parser(name, parents=[common], help=module.__doc__.strip().splitlines()[0]))
 
     evaluate = sub.add_parser("eval", parents=[common], help="evaluate on a benchmark")
     eval_sub = evaluate.add_subparsers(dest="benchmark", required=True)
@@ -115,6 +142,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             return _parse(args)
         if args.command == "show":
             return _show(args)
+        if args.command in COMMANDS:
+            return importlib.import_module(COMMANDS[args.command]).run(args)
         if args.command == "eval":
             return importlib.import_module(EVAL_COMMANDS[args.benchmark]).run(args)
         return _bench(args)
@@ -128,6 +157,11 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 def _ground(args: argparse.Namespace) -> int:
     import ovsg
+
+    if (args.query is None) == (args.queries is None):
+        raise ValueError("give either QUERY or --queries FILE (one of them)")
+    if args.queries is not None:
+        return _ground_batch(args)
 
     # everything the user typed is checked before any encoder or checkpoint loads: a typo fails at once
     config = GroundingConfig(
@@ -144,14 +178,7 @@ def _ground(args: argparse.Namespace) -> int:
     spatial = config.create_spatial_scorer()
     results = ovsg.Grounder(spec.build(ovsg.EncoderSet.from_config()), config, spatial).ground(query)
     if args.json:
-        doc = {
-            "query": args.query,
-            "graph": ovsg.format_dsl(query),
-            "unread": list(parsed.unread),
-            "method": args.method,
-            "results": [r.to_dict() for r in results],
-        }
-        print(json.dumps(doc, indent=2))
+        print(json.dumps(ground_document(args.query, query, parsed.unread, args.method, results), indent=2))
         return 0
     print("query graph:\n  " + ovsg.format_dsl(query).replace("\n", "\n  "))
     print(f"method: {args.method}   scene: {spec.name}")
@@ -173,6 +200,35 @@ def _ground(args: argparse.Namespace) -> int:
                 )
             )
             print(f"     {e['query']}  ->  {what}")
+    return 0
+
+
+def _ground_batch(args: argparse.Namespace) -> int:
+    from ovsg.batch import ground_batch, read_queries, write_batch
+    from ovsg.session import GroundOptions, Session
+
+    options = GroundOptions(
+        method=args.method,
+        top_k=args.top_k,
+        parser=args.parser,
+        spatial_scorer=args.spatial_scorer,
+        frame=args.frame,
+        dsl=True if args.dsl else None,
+        ablate=tuple(args.ablate),
+    )
+    options.config()  # a bad flag fails before the file or any encoder is read
+    queries = read_queries(args.queries)
+    session = Session(data_root=args.data_root)
+    scene = session.load(args.scene, name="batch").name
+    out = sys.stdout if args.output is None else open(args.output, "w", encoding="utf-8")  # noqa: SIM115
+    try:
+        written, failed = write_batch(ground_batch(session, scene, queries, options), out)
+    finally:
+        if out is not sys.stdout:
+            out.close()
+    if failed:
+        print(f"ovsg: {failed} of {written} queries could not be grounded (their lines have 'error')", file=sys.stderr)
+        return 1
     return 0
 
 
@@ -211,13 +267,7 @@ def _parse(args: argparse.Namespace) -> int:
         vocabulary = SceneVocabulary.from_spec(ovsg.load_scene_spec(args.scene, data_root=args.data_root))
     parsed = parse_query_with_report(args.query, args.parser, vocabulary, dsl=False)
     if args.json:
-        doc = {
-            "query": args.query,
-            "parser": args.parser,
-            "graph": ovsg.format_dsl(parsed.graph),
-            "unread": list(parsed.unread),
-        }
-        print(json.dumps(doc, indent=2))
+        print(json.dumps(parse_document(args.query, args.parser, parsed), indent=2))
     else:
         print(ovsg.format_dsl(parsed.graph))
     return 0
@@ -247,6 +297,9 @@ def _show(args: argparse.Namespace) -> int:
 def _bench(args: argparse.Namespace) -> int:
     from ovsg.bench import run_benchmark
 
+    if args.serve:
+        return _bench_serve(args)
+
     report: dict[str, Any] = run_benchmark(
         sizes=args.sizes, queries=args.queries, seed=args.seed, data_root=args.data_root
     )
@@ -264,6 +317,26 @@ def _bench(args: argparse.Namespace) -> int:
     if report["srp_batch"] is not None:
         srp = report["srp_batch"]
         print(f"SRP, one batch of {srp['pairs']} pose pairs: p50 {srp['p50_ms']:.2f} ms, p95 {srp['p95_ms']:.2f} ms")
+    return 0
+
+
+def _bench_serve(args: argparse.Namespace) -> int:
+    from ovsg.serve.bench import run_serve_benchmark
+
+    report = run_serve_benchmark(args.clients, queries=args.queries, seed=args.seed, data_root=args.data_root)
+    if args.json:
+        print(json.dumps(report, indent=2))
+        return 0
+    print(
+        f"ovsg serve, POST /ground: {report['scene']} ({report['objects']} objects), {report['queries']} DSL queries; "
+        f"{report['cpus']} CPUs, load average {report['load_average_1min'][0]} -> {report['load_average_1min'][1]}"
+    )
+    print(f"{'clients':>8}{'requests':>10}{'p50 ms':>9}{'p95 ms':>9}{'queries/s':>11}")
+    for row in report["rows"]:
+        print(
+            f"{row['clients']:>8}{row['requests']:>10}{row['p50_ms']:>9.2f}{row['p95_ms']:>9.2f}"
+            f"{row['queries_per_s']:>11.1f}"
+        )
     return 0
 
 
