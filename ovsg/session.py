@@ -23,7 +23,7 @@ from ovsg.parsing import ParsedQuery, SceneVocabulary, parse_query_with_report
 from ovsg.query.graph import QueryGraph
 from ovsg.scenes import SceneSpec, load_scene_spec
 from ovsg.spatial.frames import FrameName
-from ovsg.spatial.scorer import SPATIAL_SCORERS, SpatialScorer
+from ovsg.spatial.scorer import SpatialScorer
 
 #: What a scene may be called (it is a URL path segment of the server: DELETE /scenes/{name}).
 SCENE_NAME = re.compile(r"[A-Za-z0-9][A-Za-z0-9_.:-]{0,63}")
@@ -92,7 +92,7 @@ class Session:
     data_root: str | Path | None = None
     scenes: dict[str, LoadedScene] = field(default_factory=dict)
     lock: threading.RLock = field(default_factory=threading.RLock)
-    _spatial: dict[str, SpatialScorer] = field(default_factory=dict)
+    _spatial: dict[tuple[str, bool], SpatialScorer] = field(default_factory=dict)
 
     def load(self, source: str, name: str | None = None) -> LoadedScene:
         """Load a scene as ``ovsg ground`` reads SCENE; unless named, it is called what was typed (a file by its
@@ -123,11 +123,13 @@ class Session:
             raise UnknownSceneError(f"no scene named {name!r} is loaded (loaded: {loaded})")
         return found
 
-    def spatial_scorer(self, name: str) -> SpatialScorer:
+    def spatial_scorer(self, config: GroundingConfig) -> SpatialScorer:
+        """The configured spatial scorer, built once per name and furniture reading (see ``create_spatial_scorer``)."""
+        key = (config.spatial_scorer, config.uses("furniture_relations"))
         with self.lock:
-            if name not in self._spatial:
-                self._spatial[name] = SPATIAL_SCORERS.get(name)()
-            return self._spatial[name]
+            if key not in self._spatial:
+                self._spatial[key] = config.create_spatial_scorer()
+            return self._spatial[key]
 
     def warm(self, options: GroundOptions = GroundOptions()) -> None:
         """Load what the first query would (the parser's model, the spatial scorer's weights) now."""
@@ -145,7 +147,7 @@ class Session:
             loaded = self.scene(scene)
             parsed = parse_query_with_report(text, options.parser, loaded.vocabulary, dsl=options.dsl)
             star = parsed.graph.star()
-            results = Grounder(loaded.graph, config, self.spatial_scorer(config.spatial_scorer)).ground(star)
+            results = Grounder(loaded.graph, config, self.spatial_scorer(config)).ground(star)
         return Answer(text, parsed, star, options, results)
 
     def ground(self, scene: str, text: str, options: GroundOptions) -> dict[str, Any]:

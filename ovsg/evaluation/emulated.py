@@ -191,7 +191,7 @@ class _Worker:
         self.settings = settings
         self.encoders = EncoderSet.from_config()
         _one_thread()
-        self.spatial = SPATIAL_SCORERS.get(settings.spatial_scorer)()
+        self.spatial = SPATIAL_SCORERS.get(settings.spatial_scorer).create()
         self.parser = None
         if settings.parser != "oracle":
             from ovsg.parsing.base import create_parser
