@@ -8,5 +8,7 @@ seed: 0
 # harder to learn than the classic ones: 7 epochs on 360k pairs (5 on 300k gave 97.88% held-out)
 trainer:
   max_epochs: 7
+  # 4,900 steps took 12 min at a load average of ~10 on the shared 2 cores: let the schedule finish
+  max_time: "00:00:30:00"
 data:
   n_train: 360000
