@@ -371,7 +371,7 @@ def _near_gap(rng: np.random.Generator, state: np.ndarray) -> np.ndarray:
     near = NEAR_DISTANCE * np.sqrt(rng.random(n)) * 0.999
     near[rng.random(n) < 0.2] = 0.0
     beyond = NEAR_DISTANCE + rng.uniform(0.002, 0.25, n)
-    far = np.exp(rng.uniform(np.log(0.1), np.log(3.0), n))
+    far = np.exp(rng.uniform(np.log(NEAR_DISTANCE), np.log(3.0), n))  # near gaps come from the uniform share
     free = np.where(rng.random(n) < 0.2, rng.uniform(0, 2 * NEAR_DISTANCE, n), far)
     return np.select([state == 1, state == -1], [near, beyond], free)
 

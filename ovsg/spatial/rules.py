@@ -9,9 +9,8 @@ The rules are *furniture-true*: they read boxes the way ScanNet annotates furnit
 table's or desk's box reaches the floor, a bookcase's box encloses its shelves and what stands
 on them, and a wall is a thin tall box. So "in front of the desk" holds for the chair pulled in
 under its front edge, "under the desk" for a bin on the floor inside the desk's footprint, "on
-the shelf" for a book inside the bookcase's box above its floor, "next to" only for things side
-by side (not for what is under, on or inside the anchor), and "against" for things touching an
-anchor face to face. ``CLASSIC_MARGINS`` keeps the readings that ignored this, for the
+the shelf" for a book inside the upper part of the bookcase's box, and "against" for things
+touching an anchor face to face. ``CLASSIC_MARGINS`` keeps the readings that ignored this, for the
 ``furniture_relations`` ablation; the constants below were read off ScanNet train scenes.
 """
 
@@ -192,20 +191,12 @@ def proximity(subject: np.ndarray, anchor: np.ndarray) -> np.ndarray:
     return box_gap(subject, anchor) + CENTRE_TIEBREAK * np.linalg.norm(centers(subject) - centers(anchor), axis=-1)
 
 
-def _near_gap(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    return NEAR_DISTANCE - box_gap(a, b)
-
-
-def _beside(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """> 0 unless one box's centre is over the other's footprint at overlapping heights (under, in or
-    on it with the boxes interlocking): a bin under the desk is under it, not next to it."""
-    over = np.maximum(_center_in_footprint(a, b), _center_in_footprint(b, a))
-    return np.maximum(-over, SUPPORT_TOLERANCE - _vertical_overlap(a, b))
-
-
 def _near(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Close (``NEAR_DISTANCE``) and side by side: "next to the desk" is the bin beside it."""
-    return np.minimum(_near_gap(a, b), _beside(a, b))
+    """Closer than ``NEAR_DISTANCE``, by distance alone. A furniture-true "next to" (side by side, so
+    that a bin under a desk is not next to it) cost Sr3D 26 of its 7,238 "closest" utterances: Sr3D's
+    "near" / "close to" the desk is the nearest thing, under it or not. The engine's pragmatic prior
+    still prefers the nearer of two things that are both near."""
+    return NEAR_DISTANCE - box_gap(a, b)
 
 
 def _against(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -236,8 +227,8 @@ MARGINS: dict[str, Margin] = {
     "against": _against,
 }
 #: The readings before furniture-true relations (the ``furniture_relations`` ablation): a direction
-#: only past the anchor's face, "on" only on its top, "under" only below its bottom, "near" by
-#: distance alone, "against" read as "near".
+#: only past the anchor's face, "on" only on its top, "under" only below its bottom, "against" read
+#: as "near".
 CLASSIC_MARGINS: dict[str, Margin] = {
     **MARGINS,
     "left": _left_of_face,
@@ -246,8 +237,7 @@ CLASSIC_MARGINS: dict[str, Margin] = {
     "behind": _behind_face,
     "on": _on_top,
     "under": _below,
-    "near": _near_gap,
-    "against": _near_gap,
+    "against": _near,
 }
 
 
