@@ -26,7 +26,7 @@ MATCH_TABLE_SETTINGS = (
 #: (colour, size), names read against the scene's own labels, viewpoint frames, the polarity of
 #: abstract predicates, and furniture-true spatial relations. Ablating ``furniture_relations`` builds
 #: the spatial scorer without them (``create_spatial_scorer``): the rules read ``CLASSIC_MARGINS``
-#: ("under" only below the anchor's bottom, "on" only on its top, "next to" by distance alone,
+#: (a direction only past the anchor's face, "under" only below its bottom, "on" only on its top,
 #: "against" as "near") and the SRP loads the previous checkpoint ``srp_base``, trained on those,
 #: instead of the default ``srp_base_v2``; the GNN and every other part stay as they are.
 ABLATABLE_PARTS = (

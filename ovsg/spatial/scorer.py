@@ -49,9 +49,10 @@ class SpatialScorer(ABC):
 
     @classmethod
     def create(cls, furniture: bool = True) -> SpatialScorer:
-        """The scorer as the engine builds it: with its furniture-true readings of "under", "on",
-        "next to" and "against" (``rules.MARGINS``), or, for the ``furniture_relations`` ablation,
-        without them (``rules.CLASSIC_MARGINS``, or a model trained on those)."""
+        """The scorer as the engine builds it: with its furniture-true readings of the directions,
+        "under", "on" and "against" (``rules.MARGINS``), or, for the ``furniture_relations`` ablation,
+        without them (``rules.CLASSIC_MARGINS``, or a model trained on those). A scorer with no such
+        readings (one registered by a user) is built the same either way."""
         return cls()
 
 
