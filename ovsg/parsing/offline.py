@@ -101,6 +101,13 @@ def _dictionary() -> tuple[frozenset[str], frozenset[str]]:
     return nouns, frozenset(words)
 
 
+@functools.cache
+def _adjectives() -> frozenset[str]:
+    """English adjectives from the same WordNet index."""
+    index = _nlp().get_pipe("lemmatizer").lookups.get_table("lemma_index")
+    return frozenset(w.lower() for w in index["adj"])
+
+
 @dataclass(frozen=True, slots=True)
 class _Tok:
     word: str  # lower case, contractions spelled out: what the tables match
@@ -285,8 +292,8 @@ class _Reader:
         target = self.target
         if target is None or node.type != target.type:
             return False
-        if node.name != target.name and not target.name.endswith(" " + node.name):
-            return False
+        if node.name != target.name and not (merge and target.name.endswith(" " + node.name)):
+            return False  # an anchor "the table" is not the end table, a later "The table is ..." is
         have = {*target.attributes, *self.grown.get(target.key, ())}
         return set(node.attributes) <= have or (merge and not have)
 
@@ -1293,6 +1300,7 @@ class _Reader:
             self.words[k]
             for k in name
             if self.toks[k].tag == "JJ"
+            and self.words[k] in _adjectives()  # "laundry hamper": a noun the tagger calls JJ
             and self.words[k] not in _POSITION_WORDS
             and self.words[k] not in lx.ORDINAL_WORDS
         )

@@ -213,6 +213,11 @@ def test_viewpoints_and_collectives(parser: OfflineParser, text: str, expected: 
         ("the small, fluffy blanket", "target @ blanket (fluffy, small)"),
         ("a brown wooden v shaped desk", "target @ desk (brown, v-shaped, wooden)"),
         ("the correct kettle on the stove", "target @ kettle; kettle -- on -- stove"),
+        ("the cup near the laundry hamper", "target @ cup; cup -- near -- laundry hamper"),
+        (
+            "the coffee table far from the table",
+            "target @ coffee table; coffee table -- farthest from [superlative] -- table",
+        ),
         ("the man in red near the door", "target @ man {agent} (red); man {agent} (red) -- near -- door"),
     ],
 )
