@@ -52,6 +52,7 @@ from ovsg.parsing import lexicon as lx
 from ovsg.parsing.base import PARSERS, ParsedQuery, QueryParser
 from ovsg.parsing.vocabulary import SceneVocabulary
 from ovsg.query.graph import QueryEdge, QueryGraph, QueryNode, Viewpoint
+from ovsg.quoting import clip, excerpt
 
 log = logging.getLogger(__name__)
 
@@ -98,6 +99,13 @@ def _dictionary() -> tuple[frozenset[str], frozenset[str]]:
         words.update(w.lower() for w in index[pos])
     words.update(nlp.Defaults.stop_words)
     return nouns, frozenset(words)
+
+
+@functools.cache
+def _adjectives() -> frozenset[str]:
+    """English adjectives from the same WordNet index."""
+    index = _nlp().get_pipe("lemmatizer").lookups.get_table("lemma_index")
+    return frozenset(w.lower() for w in index["adj"])
 
 
 @dataclass(frozen=True, slots=True)
@@ -157,7 +165,7 @@ def read_query(text: str, vocabulary: SceneVocabulary | None = None) -> ParsedQu
     while len(clean) > 1 and clean[0] == clean[-1] and clean[0] in "'\"":
         clean = clean[1:-1].strip()  # a query wrapped in quotes: "'the mug on the shelf'"
     if not re.search(r"[A-Za-z]", clean):
-        raise ValueError(f"the query {text!r} has no words; say what to find, e.g. 'the cup on the kitchen table'")
+        raise ValueError(f"the query {excerpt(text)} has no words; say what to find, e.g. 'the cup on the table'")
     tokens = _tokens(clean)
     vocabulary = vocabulary or SceneVocabulary()
     _check_known_words(text, tokens, vocabulary)
@@ -195,9 +203,9 @@ def _check_known_words(text: str, tokens: list[_Tok], vocabulary: SceneVocabular
     names = {w for name in vocabulary.agents | vocabulary.regions | vocabulary.objects for w in name.split()}
     alphabetic = [t for t in tokens if t.word[:1].isalpha()]
     if not any(t.word in words or t.lemma in words or t.word in names or t.title for t in alphabetic):
-        unknown = ", ".join(repr(t.text) for t in alphabetic[:5])
+        unknown = ", ".join(excerpt(t.text, 16) for t in alphabetic[:3])
         raise ValueError(
-            f"could not read {text!r} as a query: no word of it ({unknown}) is English or a name in the scene; "
+            f"could not read {excerpt(text)} as a query: no word of it ({unknown}) is English or a name in the scene; "
             "describe the thing to find, e.g. 'the red mug on the kitchen counter'"
         )
 
@@ -249,13 +257,13 @@ class _Reader:
             self._fall_back()
         if self.target is None:
             raise ValueError(
-                f"could not find what to look for in {self.text!r}: it names no object, agent or region to "
+                f"could not find what to look for in {excerpt(self.text)}: it names no object, agent or region to "
                 "ground; say e.g. 'the chair closest to the door'"
             )
         content = [t.text for t in self.ignored if t.tag[:2] in {"NN", "JJ", "VB"}]
         unread = [*self.unread, *(f"word '{w}'" for w in content)]
         if unread:
-            log.warning("offline parser: could not read %s of %r", "; ".join(unread), self.text)
+            log.warning("offline parser: could not read %s of %s", clip("; ".join(unread)), excerpt(self.text))
         return ParsedQuery(self._grown_graph(), tuple(unread))
 
     def _grown_graph(self) -> QueryGraph:
@@ -284,8 +292,8 @@ class _Reader:
         target = self.target
         if target is None or node.type != target.type:
             return False
-        if node.name != target.name and not target.name.endswith(" " + node.name):
-            return False
+        if node.name != target.name and not (merge and target.name.endswith(" " + node.name)):
+            return False  # an anchor "the table" is not the end table, a later "The table is ..." is
         have = {*target.attributes, *self.grown.get(target.key, ())}
         return set(node.attributes) <= have or (merge and not have)
 
@@ -336,7 +344,9 @@ class _Reader:
         else:
             # a later sentence about the target: "It might be in the kitchen.", "They are in the drawer."
             self.later = True
-            about_target = self._at_pronoun()
+            # "When standing in the room looking at the shoes, they are ...": the target follows
+            viewed = self.viewpoint is None and self._viewer_clause_at(self.i) and self._viewpoint()
+            about_target = viewed or self._at_pronoun()
             inverted = self._inverted()  # "To the left of the dresser is a tree."
             if not inverted:
                 self._skip_fillers()  # "it is" and "it should be" are openings too
@@ -941,8 +951,9 @@ class _Reader:
         elif self._noun_at(j, allow_one=False):
             save, self.i = self.i, self.i + self._at_word(self.i, "the", "a", "an")
             mention = self._noun_phrase()
-            if mention is None or not self._names_target(mention.node, merge=True) and mention.node.name != attach.name:
-                self.i = save
+            same = mention is not None and (self._names_target(mention.node, True) or mention.node.name == attach.name)
+            if mention is None or not (same or (mention.node.attributes and self._clause_ends(self.i))):
+                self.i = save  # "is a brown box" (its own name), "are the blue flip flops" (another word for it)
                 return None
             attributes, j = list(mention.node.attributes), self.i
         if not attributes:
@@ -1105,6 +1116,9 @@ class _Reader:
                     return _Mention(group.node, group.count, lx.SUPERLATIVE_WORDS[word])
                 if word in {"left", "right"} and self._noun_at(i + 1, allow_one=True):
                     superlative, i = word + "most", i + 1
+                    if self._at_word(i, "side", "hand") and self._noun_at(i + 1 + self._at_word(i, "hand"), True):
+                        i += 1 + self._at_word(i, "hand")  # "the left side pillow"
+                        i += self._at_word(i, "side")
                     continue
             if word in {"'s", "'"} and tok.tag == "POS" and name and not possessor:
                 possessor, name, i = name, [], i + 1
@@ -1286,6 +1300,7 @@ class _Reader:
             self.words[k]
             for k in name
             if self.toks[k].tag == "JJ"
+            and self.words[k] in _adjectives()  # "laundry hamper": a noun the tagger calls JJ
             and self.words[k] not in _POSITION_WORDS
             and self.words[k] not in lx.ORDINAL_WORDS
         )

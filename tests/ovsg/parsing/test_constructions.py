@@ -33,6 +33,7 @@ def check(parser: OfflineParser, text: str, expected: str) -> None:
         ("the rug is the striped one", "target @ rug (striped)"),
         ("the bin is next to the door and is a grey bin", "target @ bin (grey); bin (grey) -- next to -- door"),
         ("the crate is dark green", "target @ crate (dark green)"),
+        ("the sofa is a grey couch", "target @ sofa (grey)"),
         # the target named again, by its name or its last word
         (
             "the tiny coffee table. the table is left of the sofa.",
@@ -193,6 +194,11 @@ def test_reference(parser: OfflineParser, text: str, expected: str) -> None:
             "the pillows on the sofa, the left one",
             "target @ pillow; pillow -- on -- sofa; pillow -- leftmost [superlative]",
         ),
+        ("the right side lamp on the desk", "target @ lamp; lamp -- rightmost [superlative]; lamp -- on -- desk"),
+        (
+            "The mugs are the green ones. When standing at the sink looking at the mugs, it is the middle one.",
+            "target @ mug (green); mug (green) -- middle [superlative]; view @ sink -> mug (green)",
+        ),
     ],
 )
 def test_viewpoints_and_collectives(parser: OfflineParser, text: str, expected: str) -> None:
@@ -207,6 +213,11 @@ def test_viewpoints_and_collectives(parser: OfflineParser, text: str, expected: 
         ("the small, fluffy blanket", "target @ blanket (fluffy, small)"),
         ("a brown wooden v shaped desk", "target @ desk (brown, v-shaped, wooden)"),
         ("the correct kettle on the stove", "target @ kettle; kettle -- on -- stove"),
+        ("the cup near the laundry hamper", "target @ cup; cup -- near -- laundry hamper"),
+        (
+            "the coffee table far from the table",
+            "target @ coffee table; coffee table -- farthest from [superlative] -- table",
+        ),
         ("the man in red near the door", "target @ man {agent} (red); man {agent} (red) -- near -- door"),
     ],
 )
