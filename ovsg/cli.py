@@ -178,7 +178,7 @@ def _ground(args: argparse.Namespace) -> int:
     vocabulary = SceneVocabulary.from_spec(spec)
     parsed = parse_query_with_report(args.query, args.parser, vocabulary, dsl=True if args.dsl else None)
     query = parsed.graph.star()
-    spatial = ovsg.SPATIAL_SCORERS.get(config.spatial_scorer)()
+    spatial = config.create_spatial_scorer()
     results = ovsg.Grounder(spec.build(ovsg.EncoderSet.from_config()), config, spatial).ground(query)
     if args.json:
         print(json.dumps(ground_document(args.query, query, parsed.unread, args.method, results), indent=2))
@@ -332,6 +332,8 @@ def _bench(args: argparse.Namespace) -> int:
         )
     parse = report["offline_parse"]
     print(f"offline parse (English -> query graph): p50 {parse['p50_ms']:.2f} ms, p95 {parse['p95_ms']:.2f} ms")
+    real = report["offline_parse_real"]
+    print(f"offline parse, real descriptions (dev): p50 {real['p50_ms']:.2f} ms, p95 {real['p95_ms']:.2f} ms")
     if report["srp_batch"] is not None:
         srp = report["srp_batch"]
         print(f"SRP, one batch of {srp['pairs']} pose pairs: p50 {srp['p50_ms']:.2f} ms, p95 {srp['p95_ms']:.2f} ms")

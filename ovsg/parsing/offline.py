@@ -101,6 +101,13 @@ def _dictionary() -> tuple[frozenset[str], frozenset[str]]:
     return nouns, frozenset(words)
 
 
+@functools.cache
+def _adjectives() -> frozenset[str]:
+    """English adjectives from the same WordNet index."""
+    index = _nlp().get_pipe("lemmatizer").lookups.get_table("lemma_index")
+    return frozenset(w.lower() for w in index["adj"])
+
+
 @dataclass(frozen=True, slots=True)
 class _Tok:
     word: str  # lower case, contractions spelled out: what the tables match
@@ -285,8 +292,8 @@ class _Reader:
         target = self.target
         if target is None or node.type != target.type:
             return False
-        if node.name != target.name and not target.name.endswith(" " + node.name):
-            return False
+        if node.name != target.name and not (merge and target.name.endswith(" " + node.name)):
+            return False  # an anchor "the table" is not the end table, a later "The table is ..." is
         have = {*target.attributes, *self.grown.get(target.key, ())}
         return set(node.attributes) <= have or (merge and not have)
 
@@ -337,7 +344,9 @@ class _Reader:
         else:
             # a later sentence about the target: "It might be in the kitchen.", "They are in the drawer."
             self.later = True
-            about_target = self._at_pronoun()
+            # "When standing in the room looking at the shoes, they are ...": the target follows
+            viewed = self.viewpoint is None and self._viewer_clause_at(self.i) and self._viewpoint()
+            about_target = viewed or self._at_pronoun()
             inverted = self._inverted()  # "To the left of the dresser is a tree."
             if not inverted:
                 self._skip_fillers()  # "it is" and "it should be" are openings too
@@ -942,8 +951,9 @@ class _Reader:
         elif self._noun_at(j, allow_one=False):
             save, self.i = self.i, self.i + self._at_word(self.i, "the", "a", "an")
             mention = self._noun_phrase()
-            if mention is None or not self._names_target(mention.node, merge=True) and mention.node.name != attach.name:
-                self.i = save
+            same = mention is not None and (self._names_target(mention.node, True) or mention.node.name == attach.name)
+            if mention is None or not (same or (mention.node.attributes and self._clause_ends(self.i))):
+                self.i = save  # "is a brown box" (its own name), "are the blue flip flops" (another word for it)
                 return None
             attributes, j = list(mention.node.attributes), self.i
         if not attributes:
@@ -1106,6 +1116,9 @@ class _Reader:
                     return _Mention(group.node, group.count, lx.SUPERLATIVE_WORDS[word])
                 if word in {"left", "right"} and self._noun_at(i + 1, allow_one=True):
                     superlative, i = word + "most", i + 1
+                    if self._at_word(i, "side", "hand") and self._noun_at(i + 1 + self._at_word(i, "hand"), True):
+                        i += 1 + self._at_word(i, "hand")  # "the left side pillow"
+                        i += self._at_word(i, "side")
                     continue
             if word in {"'s", "'"} and tok.tag == "POS" and name and not possessor:
                 possessor, name, i = name, [], i + 1
@@ -1287,6 +1300,7 @@ class _Reader:
             self.words[k]
             for k in name
             if self.toks[k].tag == "JJ"
+            and self.words[k] in _adjectives()  # "laundry hamper": a noun the tagger calls JJ
             and self.words[k] not in _POSITION_WORDS
             and self.words[k] not in lx.ORDINAL_WORDS
         )
