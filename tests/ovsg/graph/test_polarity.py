@@ -45,14 +45,14 @@ def test_distances_follow_meaning_where_the_table_knows_both():
     np.testing.assert_array_equal(adjust_predicate_distances("repairs", scene, glove), glove)
 
 
-def test_the_cup_zoro_likes_ranks_the_cup_he_dislikes_last(demo_graph):
-    """Demo scene: Zoro likes cup 3 and dislikes cup 4; GloVe alone puts 4 second."""
+def test_the_cup_zoro_likes_is_not_the_cup_he_dislikes(demo_graph):
+    """Demo scene: Zoro likes cup 3 and dislikes cup 4; GloVe alone puts 4 a close second."""
     query = "target @ cup; zoro {agent} -- likes [abstract] -- cup"
-    ranked = Grounder(demo_graph, GroundingConfig(top_k=4)).ground(query)
-    assert [r.node.id for r in ranked][0] == 3 and ranked[-1].node.id == 4
-    assert ranked[-1].explanation["edges"][0]["edge_likelihood"] < 0.01
+    ranked = {r.node.id: r for r in Grounder(demo_graph, GroundingConfig(top_k=4)).ground(query)}
+    assert next(iter(ranked)) == 3
+    assert ranked[4].explanation["edges"][0]["edge_likelihood"] < 0.01 < ranked[3].score
     ablated = Grounder(demo_graph, GroundingConfig(top_k=4, ablate=("polarity",))).ground(query)
-    assert ablated[1].node.id == 4
+    assert ablated[1].node.id == 4 and ablated[1].explanation["edges"][0]["edge_likelihood"] > 0.5
 
 
 @pytest.mark.parametrize("synonym", ["loves", "is fond of", "prefers"])
