@@ -82,7 +82,10 @@ def build_parser() -> argparse.ArgumentParser:
     add_spatial_scorer_argument(ground)
     add_ablate_argument(ground)
     ground.add_argument(
-        "--frame", default="world", choices=("world", "anchor"), help="frame of left/right/front/behind"
+        "--frame",
+        default=GroundingConfig.frame,
+        choices=("world", "anchor"),
+        help=f"frame of left/right/front/behind without a viewpoint (default: {GroundingConfig.frame})",
     )
     ground.add_argument("--top-k", type=int, default=5)
     ground.add_argument("--json", action="store_true", help="print JSON")

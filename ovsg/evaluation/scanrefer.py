@@ -13,12 +13,13 @@ from collections import Counter
 from pathlib import Path
 
 from ovsg.evaluation.grounding_eval import GroundingItem, add_common_arguments, parser_graph_builder, run_benchmark
+from ovsg.grounding.config import GroundingConfig
 from ovsg.scenes.scannet import ScanNetScenes
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--descriptions", required=True, metavar="JSON", help="ScanRefer-format JSON file")
-    add_common_arguments(parser, default_frame="world")
+    add_common_arguments(parser, default_frame=GroundingConfig.frame)
 
 
 def run(args: argparse.Namespace) -> int:

@@ -52,8 +52,12 @@ class GroundingConfig:
     #: Spatial scorer for spatial relations: "srp" (the trained SRP, checkpoints/srp/srp_base) or
     #: "rules" (the geometric baseline); the SRP is the default since it matched the rules on Sr3D.
     spatial_scorer: str = "srp"
-    #: Frame for left/right/front/behind: world axes, or the anchor's own facing frame where known.
-    frame: FrameName = "world"
+    #: Frame for left/right/front/behind when the query names no viewpoint: the anchor's own facing
+    #: frame where it is known (else world axes), or world axes always. "anchor" is the default
+    #: because both human-written development sets read better in it (Nr3D dev 62.16 vs 61.84,
+    #: ScanRefer dev 60.8 vs 59.9 at commit 462fddf); the emulated protocol states its facts in the
+    #: world frame and grounds in it.
+    frame: FrameName = "anchor"
     #: Referring expressions compare: "the mirror near the curtain" is the mirror nearer to it than the
     #: others. When set, the distance of a comparative spatial edge (near, left of, ...; see
     #: ``ovsg.spatial.scorer.is_comparative``) is how much worse the pair is than the best candidate for

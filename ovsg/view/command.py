@@ -10,7 +10,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from ovsg.grounding.config import add_method_argument, add_spatial_scorer_argument
+from ovsg.grounding.config import GroundingConfig, add_method_argument, add_spatial_scorer_argument
 from ovsg.parsing import PARSERS
 
 
@@ -23,7 +23,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--top-k", type=int, default=5)
     p.add_argument("--dsl", action="store_true", help="read the query as DSL (default: when it has 'target @')")
     p.add_argument("--parser", default="offline", choices=PARSERS.names(), help="English query parser")
-    p.add_argument("--frame", default="world", choices=("world", "anchor"), help="frame of left/right/front/behind")
+    p.add_argument(
+        "--frame", default=GroundingConfig.frame, choices=("world", "anchor"), help="frame of left/right/front/behind"
+    )
     p.add_argument("--data-root", default=None, help="folder holding scannet/ (for scannet:<id>)")
     add_method_argument(p)
     add_spatial_scorer_argument(p)
