@@ -1506,12 +1506,18 @@ def time_offline_parse(queries: Sequence[str], n: int = 200) -> dict[str, float 
     _nlp()
     _dictionary()
     load_s = time.perf_counter() - start
-    parse_uncached(queries[0])  # warm-up
     times = []
-    for k in range(n):
-        t0 = time.perf_counter()
-        parse_uncached(queries[k % len(queries)])
-        times.append((time.perf_counter() - t0) * 1e3)
+    parsing_log = logging.getLogger("ovsg.parsing")
+    level = parsing_log.level
+    parsing_log.setLevel(logging.ERROR)  # what a timed sentence leaves unread is not the user's to act on
+    try:
+        parse_uncached(queries[0])  # warm-up
+        for k in range(n):
+            t0 = time.perf_counter()
+            parse_uncached(queries[k % len(queries)])
+            times.append((time.perf_counter() - t0) * 1e3)
+    finally:
+        parsing_log.setLevel(level)
     times.sort()
     return {
         "queries": n,
