@@ -127,6 +127,7 @@ class Grounder:
         self.scorer = SCORERS.get(self.config.method)
         self.spatial = spatial_scorer or self.config.create_spatial_scorer()
         self.names = SceneNames(graph)
+        self._names_read: dict[QueryNode, tuple[np.ndarray, np.ndarray, np.ndarray]] = {}
 
     # ----------------------------------------------------------------- public
     def ground(self, query: QueryGraph | str, top_k: int | None = None) -> list[GroundingResult]:
@@ -154,6 +155,7 @@ class Grounder:
         laptops weighted by how much each is Anna's. With the ``trees`` part ablated, the query is
         reduced to its star around the target (the paper's matching).
         """
+        self._names_read.clear()
         candidates, target_dist = self._candidates(query)
         tree = query.tree() if self.config.uses("trees") else query.star().tree()
         hanging: dict[tuple, list[Branch]] = {}
@@ -262,6 +264,15 @@ class Grounder:
 
     # ----------------------------------------------------------------- stage 1
     def _name_distances(self, node: QueryNode) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``_read_names`` of a query node, read once per query: one query asks for the same node's names
+        several times (candidates, pools, presence checks). Entries stay valid for the grounder's life (its
+        scene and config do not change); ``match_table`` starts afresh so memory stays one query's.
+        """
+        if node not in self._names_read:
+            self._names_read[node] = self._read_names(node)
+        return self._names_read[node]
+
+    def _read_names(self, node: QueryNode) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Scene nodes of a query node's type, their name distance 1 - dot, and the node distance a table records.
 
         The name is read with the attribute words no table scores (with all of them when attributes
