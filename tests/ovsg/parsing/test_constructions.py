@@ -147,6 +147,7 @@ def test_relation_words(parser: OfflineParser, text: str, expected: str) -> None
         ),
         ("the lamp that is alone", "target @ lamp; other lamp -- !near -- lamp"),
         ("the correct box is the one by itself", "target @ box; other box -- !near -- box"),
+        ("the jar not contained in a crate", "target @ jar; jar -- !in -- crate"),
     ],
 )
 def test_negation(parser: OfflineParser, text: str, expected: str) -> None:
