@@ -134,19 +134,53 @@ def precompute(config: GNNDataConfig, cache_dir: str | Path | None) -> tuple[lis
 
     doc_key = {**asdict(config), "features": FEATURE_VERSION, "tables": tables_fingerprint(config)}
     key = hashlib.sha1(json.dumps(doc_key, sort_keys=True).encode()).hexdigest()[:12]
-    cache = Path(cache_dir) / f"gnn_tables_{key}.pt" if cache_dir else None
+    cache = Path(cache_dir) / f"gnn_tables_{key}.npz" if cache_dir else None
     if cache is not None and cache.is_file():
-        doc = torch.load(cache, weights_only=False)
-        log.info("loaded cached tables %s", cache)
-        return doc["train"], doc["val"], doc["stats"]
+        log.info("loading cached tables %s", cache)
+        return load_tables(cache)
     start = time.perf_counter()
     train, train_stats = _tables(config, config.buildings, config.seed, "train")
     val, val_stats = _tables(config, config.val_buildings, config.seed + 1, "val")
     stats = {"train": train_stats, "val": val_stats, "seconds": round(time.perf_counter() - start, 1)}
     if cache is not None:
         cache.parent.mkdir(parents=True, exist_ok=True)
-        torch.save({"train": train, "val": val, "stats": stats}, cache)
+        save_tables(cache, train, val, stats)
     return train, val, stats
+
+
+def save_tables(path: Path, train: list[dict[str, Any]], val: list[dict[str, Any]], stats: dict[str, Any]) -> None:
+    """The training tables as one ``.npz`` of plain arrays (no pickle): per split and feature array the
+    queries' rows concatenated with their offsets, the labels, the kinds, and the stats as JSON text."""
+    arrays: dict[str, np.ndarray] = {"stats": np.array(json.dumps(stats))}
+    for split, items in (("train", train), ("val", val)):
+        for a in ARRAYS:
+            rows = [np.asarray(it[a]) for it in items]
+            arrays[f"{split}/{a}"] = np.concatenate(rows) if rows else np.zeros(0)
+            arrays[f"{split}/{a}/offsets"] = np.cumsum([0, *(len(r) for r in rows)])
+        arrays[f"{split}/label"] = np.array([it["label"] for it in items], dtype=np.int64)
+        arrays[f"{split}/kind"] = np.array([it["kind"] for it in items], dtype=str)
+    with path.open("wb") as f:
+        np.savez(f, **arrays)
+
+
+def load_tables(path: Path) -> tuple[list[dict[str, Any]], list[dict[str, Any]], dict[str, Any]]:
+    """What ``save_tables`` wrote: (train queries, val queries, stats), read with ``allow_pickle=False``."""
+    with np.load(path, allow_pickle=False) as doc:
+        splits = []
+        for split in ("train", "val"):
+            labels, kinds = doc[f"{split}/label"], doc[f"{split}/kind"]
+            columns = {a: (doc[f"{split}/{a}"], doc[f"{split}/{a}/offsets"]) for a in ARRAYS}
+            splits.append(
+                [
+                    {
+                        **{a: rows[off[i] : off[i + 1]] for a, (rows, off) in columns.items()},
+                        "label": int(labels[i]),
+                        "kind": str(kinds[i]),
+                    }
+                    for i in range(len(labels))
+                ]
+            )
+        return splits[0], splits[1], json.loads(str(doc["stats"]))
 
 
 class QueryDataset(Dataset):
