@@ -12,7 +12,7 @@ spatial_scorer: srp
 # folder holding scannet/; null = $OVSG_DATA_ROOT or ../shared/data
 data_root: null
 # emulated query kinds trained on (ovsg.benchmarks.emulated.QUERY_KINDS: object-only, whole, chain, negation, size)
-kinds: [object-only, whole]
+kinds: [object-only, whole, chain, negation, size]
 cache_dir: ${paths.log_dir}/gnn/cache
 batch_size: 64
 seed: ${seed}
