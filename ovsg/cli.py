@@ -170,14 +170,10 @@ def _ground(args: argparse.Namespace) -> int:
     if args.queries is not None:
         return _ground_batch(args)
 
+    from ovsg.session import GroundOptions
+
     # everything the user typed is checked before any encoder or checkpoint loads: a typo fails at once
-    config = GroundingConfig(
-        method=args.method,
-        spatial_scorer=args.spatial_scorer,
-        frame=args.frame,
-        top_k=args.top_k,
-        ablate=tuple(args.ablate),
-    )
+    config = GroundOptions.from_args(args).config()
     spec = ovsg.load_scene_spec(args.scene, data_root=args.data_root)
     vocabulary = SceneVocabulary.from_spec(spec)
     parsed = parse_query_with_report(args.query, args.parser, vocabulary, dsl=True if args.dsl else None)
