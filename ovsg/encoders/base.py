@@ -71,6 +71,20 @@ class TextEncoder(ABC):
             return np.zeros((0, self.dim), dtype=np.float32)
         return np.stack([self._cache[t] for t in texts])
 
+    def cache_mark(self) -> int:
+        """A mark of the cache as it is now, for ``forget_since``."""
+        return len(self._cache)
+
+    def forget_since(self, mark: int) -> None:
+        """Drop every string first encoded after ``cache_mark()`` returned ``mark`` (0: the whole cache).
+
+        Why: a vector's last bits depend on the batch it was encoded in, so a cache makes results
+        depend on what the process encoded before. A benchmark shard that starts from the same
+        mark in every process computes the same bits however the shards are spread over processes.
+        """
+        for text in list(self._cache)[mark:]:  # dicts keep insertion order
+            del self._cache[text]
+
     def encode_one(self, text: str) -> np.ndarray:
         """Shapes: returns (dim,)."""
         return self.encode([text])[0]

@@ -13,10 +13,8 @@ oracle`` grounds the generated query graph instead, an analysis of grounding alo
 ``--vocabulary-study`` grounds each query twice, in the standard wording and with object
 synonyms and the SRP's held-out relation wording, and reports both and the change. Each
 query's match table is built once and scored by every method. Buildings are independent:
-``--workers N`` grounds them in N processes (each loads the encoders once). With N > 1 a
-process's encoder cache depends on which buildings it happened to get, and same-label
-objects whose features differ in the last bit may then swap places in a tie (about 0.1
-point on a figure, mostly the semantic baseline); ``--workers 1`` is reproducible bit for bit.
+``--workers N`` grounds them in N processes (each loads the encoders once) and gives the
+numbers of one (``ovsg.evaluation.shards``: every building starts from the same encoder caches).
 The tables and files are written by ``ovsg.evaluation.emulated_output``.
 """
 
@@ -27,8 +25,8 @@ import json
 import logging
 import time
 from collections.abc import Sequence
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
+from functools import partial
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -45,6 +43,7 @@ from ovsg.benchmarks.emulated import (
 )
 from ovsg.benchmarks.metrics import THRESHOLDS, TOP_K, QueryOutcome, failed, outcome, summarize
 from ovsg.evaluation.emulated_output import PAPER_METHODS, PAPER_TOP1_BB, format_markdown, method_label, write_outputs
+from ovsg.evaluation.shards import EncoderCheckpoint, check_workers, map_shards, one_thread
 from ovsg.grounding.config import GroundingConfig, add_ablate_argument, add_spatial_scorer_argument
 from ovsg.parsing import PARSERS
 from ovsg.query.dsl import format_dsl
@@ -130,8 +129,7 @@ def run(args: argparse.Namespace) -> int:
         variants=VARIANTS if args.vocabulary_study else ("standard",),
         verbose=bool(getattr(args, "verbose", False)),
     )
-    if args.workers < 1:
-        raise ValueError(f"--workers must be >= 1, got {args.workers}")
+    check_workers(args.workers)
     report, records = evaluate(config, settings, args.scenes, workers=args.workers)
     out = Path(args.out) if args.out else DEFAULT_OUT / ("vocabulary_study" if args.vocabulary_study else "")
     report["command"] = command_line(args)
@@ -196,7 +194,7 @@ class Settings:
 
 
 class _Worker:
-    """Encoders, parser and spatial scorer of one process, loaded once."""
+    """Encoders, parser and spatial scorer of one process, loaded once; called on one building at a time."""
 
     def __init__(self, settings: Settings) -> None:
         from ovsg.encoders.encoder_set import EncoderSet
@@ -207,7 +205,7 @@ class _Worker:
                 logging.getLogger(name).setLevel(logging.ERROR)
         self.settings = settings
         self.encoders = EncoderSet.from_config()
-        _one_thread()
+        one_thread()
         self.spatial = SPATIAL_SCORERS.get(settings.spatial_scorer).create()
         self.parser = None
         if settings.parser != "oracle":
@@ -219,12 +217,15 @@ class _Worker:
                 pass
 
             self.parser = create_parser(settings.parser)
+        self.start = EncoderCheckpoint(self.encoders, clear=True)
 
-    def building(self, building: EmulatedBuilding, queries: Sequence[EmulatedQuery]) -> list[dict[str, Any]]:
+    def __call__(self, task: tuple[EmulatedBuilding, Sequence[EmulatedQuery]]) -> list[dict[str, Any]]:
         """Ground every query of one building with every method; one record per query and variant."""
         from ovsg.grounding.engine import Grounder
         from ovsg.parsing.vocabulary import SceneVocabulary
 
+        building, queries = task
+        self.start.restore()  # every building from the same caches, whichever process grounds it
         s = self.settings
         graph = building.spec.build(self.encoders)
         vocabulary = SceneVocabulary.from_graph(graph)
@@ -312,29 +313,6 @@ def ranked(grounder: Grounder, table: MatchTable, k: int) -> list[Node]:
     return [grounder.graph.nodes[table.candidates[i]] for i in order[:k]]
 
 
-_WORKER: _Worker | None = None
-
-
-def _one_thread() -> None:
-    """One torch thread per process: N workers use N cores, and a query's few words encode faster
-    single-threaded (on a loaded 2-core machine, 2 threads took 0.6 s per string against 27 ms)."""
-    try:
-        import torch
-    except ImportError:
-        return
-    torch.set_num_threads(1)
-
-
-def _init_worker(settings: Settings) -> None:
-    global _WORKER
-    _WORKER = _Worker(settings)
-
-
-def _run_building(task: tuple[EmulatedBuilding, list[EmulatedQuery]]) -> list[dict[str, Any]]:
-    assert _WORKER is not None, "worker not initialised"
-    return _WORKER.building(*task)
-
-
 def evaluate(
     config: EmulatedConfig,
     settings: Settings,
@@ -354,16 +332,9 @@ def evaluate(
     tasks = [(b, qs) for b, qs in data if qs]
     bar = tqdm(total=len(tasks), unit="building", disable=show_progress_bar is False, mininterval=1.0)
     records: list[dict[str, Any]] = []
-    if workers == 1:
-        worker = _Worker(settings)
-        for task in tasks:
-            records += worker.building(*task)
-            bar.update()
-    else:
-        with ProcessPoolExecutor(max_workers=workers, initializer=_init_worker, initargs=(settings,)) as pool:
-            for part in pool.map(_run_building, tasks):  # in building order, whatever finishes first
-                records += part
-                bar.update()
+    for part in map_shards(partial(_Worker, settings), tasks, workers):  # in building order
+        records += part
+        bar.update()
     bar.close()
     report = summarize_records(records, settings)
     report["manifest"] = manifest(config, data)

@@ -16,10 +16,12 @@ from collections import defaultdict
 from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass, field, replace
+from functools import partial
 from pathlib import Path
 from typing import Any
 
 from ovsg.encoders.encoder_set import EncoderSet
+from ovsg.evaluation.shards import EncoderCheckpoint, check_workers, map_shards, one_thread
 from ovsg.grounding.config import (
     GroundingConfig,
     add_ablate_argument,
@@ -62,23 +64,39 @@ def add_common_arguments(parser: argparse.ArgumentParser, default_frame: str) ->
         metavar="FILE.jsonl",
         help="write one JSON line per utterance: query graph, predicted and true id, parsed or not, what was unread",
     )
+    parser.add_argument(
+        "--workers", type=int, default=1, help="processes sharing the scenes (each loads the encoders); same numbers"
+    )
     parser.add_argument("--json", action="store_true")
 
 
 def parser_graph_builder(name: str) -> GraphBuilder:
     """Parse each utterance with the named parser, consulting the scene's vocabulary."""
-    from ovsg.parsing.base import create_parser
-    from ovsg.parsing.vocabulary import SceneVocabulary
+    return ParserGraphBuilder(name)
 
-    parser = create_parser(name)
-    vocabularies: dict[str, SceneVocabulary] = {}
 
-    def build(item: GroundingItem, graph: Any) -> ParsedQuery:
-        if graph.name not in vocabularies:
-            vocabularies[graph.name] = SceneVocabulary.from_graph(graph)
-        return parser.parse_with_report(item.utterance, vocabularies[graph.name])
+class ParserGraphBuilder:
+    """A ``GraphBuilder`` that parses with a named parser; a class so that worker processes can receive it."""
 
-    return build
+    def __init__(self, name: str) -> None:
+        from ovsg.parsing.base import create_parser
+
+        self.name = name
+        self._parser: Any = create_parser(name)  # here, so that a parser that cannot load fails before the run
+        self._vocabularies: dict[str, Any] = {}
+
+    def __getstate__(self) -> dict[str, Any]:
+        return {"name": self.name, "_parser": None, "_vocabularies": {}}  # each process loads its own parser
+
+    def __call__(self, item: GroundingItem, graph: Any) -> ParsedQuery:
+        from ovsg.parsing.base import create_parser
+        from ovsg.parsing.vocabulary import SceneVocabulary
+
+        if self._parser is None:
+            self._parser = create_parser(self.name)
+        if graph.name not in self._vocabularies:
+            self._vocabularies[graph.name] = SceneVocabulary.from_graph(graph)
+        return self._parser.parse_with_report(item.utterance, self._vocabularies[graph.name])
 
 
 @dataclass(frozen=True)
@@ -142,13 +160,14 @@ def predict(
     config: GroundingConfig,
     show_progress_bar: bool | None = None,
     show_warnings: bool = False,
+    workers: int = 1,
 ) -> list[Prediction]:
     """One prediction per item, scene by scene (each scan loaded and encoded once), in scene-group order.
 
     Warnings are collected into each prediction rather than printed into the progress bar;
     ``show_warnings`` also prints them, above the bar.
     """
-    return predict_configs(items, build_graph, data_root, {"": config}, show_progress_bar, show_warnings)[""]
+    return predict_configs(items, build_graph, data_root, {"": config}, show_progress_bar, show_warnings, workers)[""]
 
 
 def predict_configs(
@@ -158,40 +177,71 @@ def predict_configs(
     configs: dict[str, GroundingConfig],
     show_progress_bar: bool | None = None,
     show_warnings: bool = False,
+    workers: int = 1,
 ) -> dict[str, list[Prediction]]:
     """Predictions of each named config for the same items: every scan is encoded and every item parsed once.
 
-    Each prediction holds the warnings of its parse and of its own grounding.
+    Each prediction holds the warnings of its parse and of its own grounding. ``workers`` processes
+    share the scenes (``ovsg.evaluation.shards``); the predictions, their order and their warnings
+    are those of one process.
     """
     if not items:
         raise ValueError("no utterances to evaluate")
     from tqdm import tqdm
 
     scans = ScanNetScenes(data_root)
-    encoders = EncoderSet.from_config()
     by_scene: dict[str, list[GroundingItem]] = defaultdict(list)
     for item in items:
         by_scene[item.scene_id].append(item)
     missing = sorted(s for s in by_scene if s not in set(scans.scene_ids()))
     if missing:
         raise ValueError(f"{len(missing)} scene(s) of the utterances are not in {scans.objects_file}: {missing[:5]}")
+    shards = list(by_scene.items())
+    factory = partial(SceneWorker, build_graph, data_root, configs, show_warnings)
     predictions: dict[str, list[Prediction]] = {name: [] for name in configs}
-    with collected_warnings(show_warnings) as collector:
-        bar = tqdm(total=len(items), unit="utt", disable=show_progress_bar is False, mininterval=1.0)
-        for scene_id, scene_items in by_scene.items():
-            graph = scans.load(scene_id).build(encoders)
-            grounders = {name: Grounder(graph, config) for name, config in configs.items()}
+    bar = tqdm(total=len(items), unit="utt", disable=show_progress_bar is False, mininterval=1.0)
+    for (_, scene_items), part in zip(shards, map_shards(factory, shards, workers)):
+        for name in configs:
+            predictions[name] += part[name]
+        bar.update(len(scene_items))
+    bar.close()
+    return predictions
+
+
+class SceneWorker:
+    """Grounds the items of one scene with every config; built once per process (``map_shards``)."""
+
+    def __init__(
+        self,
+        build_graph: GraphBuilder,
+        data_root: str | Path | None,
+        configs: dict[str, GroundingConfig],
+        show_warnings: bool,
+    ) -> None:
+        one_thread()
+        self.build_graph = build_graph
+        self.scans = ScanNetScenes(data_root)
+        self.encoders = EncoderSet.from_config()
+        self.configs = configs
+        self.show_warnings = show_warnings
+        self.start = EncoderCheckpoint(self.encoders, clear=True)
+
+    def __call__(self, shard: tuple[str, list[GroundingItem]]) -> dict[str, list[Prediction]]:
+        scene_id, scene_items = shard
+        self.start.restore()  # every scene from the same caches, whichever process grounds it
+        predictions: dict[str, list[Prediction]] = {name: [] for name in self.configs}
+        with collected_warnings(self.show_warnings) as collector:
+            graph = self.scans.load(scene_id).build(self.encoders)
+            grounders = {name: Grounder(graph, config) for name, config in self.configs.items()}
             for item in scene_items:
                 collector.messages.clear()
-                parsed = parse_item(item, graph, build_graph)
+                parsed = parse_item(item, graph, self.build_graph)
                 parse_warnings = list(collector.messages)
                 for name, grounder in grounders.items():
                     collector.messages[:] = parse_warnings
                     prediction = ground_parsed(item, parsed, grounder)
                     predictions[name].append(replace(prediction, warnings=tuple(collector.messages)))
-                bar.update()
-        bar.close()
-    return predictions
+        return predictions
 
 
 class _WarningCollector(logging.Handler):
@@ -280,12 +330,14 @@ def run_benchmark(
     config = GroundingConfig(
         method=args.method, frame=args.frame, spatial_scorer=args.spatial_scorer, ablate=tuple(args.ablate)
     )
+    check_workers(args.workers)
     items, selection = select_items(items, args)
     start = time.perf_counter()
-    predictions = predict(items, build_graph, args.scenes, config, show_warnings=args.verbose)
+    predictions = predict(items, build_graph, args.scenes, config, show_warnings=args.verbose, workers=args.workers)
     report = summarize(predictions, config.method, time.perf_counter() - start)
     report["parser"] = parser_label
     report["selection"] = selection
+    report["workers"] = args.workers
     if out is not None:
         write_predictions(out, predictions)
     print(json.dumps(report, indent=2) if args.json else format_report(title, report))
