@@ -15,6 +15,7 @@ from __future__ import annotations
 import hashlib
 import json
 import logging
+import os
 import time
 from dataclasses import asdict, dataclass, fields
 from pathlib import Path
@@ -23,9 +24,10 @@ from typing import Any
 import lightning as L
 import numpy as np
 import torch
-from torch.utils.data import DataLoader, Dataset
+from torch.utils.data import DataLoader, Dataset, RandomSampler
 
 from ovsg.scorers.gnn_features import TableFeatures, featurize
+from train.batches import ShardedBatchSampler, process_share
 
 log = logging.getLogger(__name__)
 
@@ -142,9 +144,11 @@ def precompute(config: GNNDataConfig, cache_dir: str | Path | None) -> tuple[lis
     train, train_stats = _tables(config, config.buildings, config.seed, "train")
     val, val_stats = _tables(config, config.val_buildings, config.seed + 1, "val")
     stats = {"train": train_stats, "val": val_stats, "seconds": round(time.perf_counter() - start, 1)}
-    if cache is not None:
+    if cache is not None:  # written whole, then renamed: another DDP process may be reading the cache
         cache.parent.mkdir(parents=True, exist_ok=True)
-        save_tables(cache, train, val, stats)
+        written = cache.with_name(f"{cache.name}.{os.getpid()}.tmp")
+        save_tables(written, train, val, stats)
+        os.replace(written, cache)
     return train, val, stats
 
 
@@ -260,8 +264,10 @@ class GNNDataModule(L.LightningDataModule):
 
     def train_dataloader(self) -> DataLoader:
         assert self._train is not None
-        g = torch.Generator().manual_seed(self.seed)
-        return DataLoader(self._train, batch_size=self.batch_size, shuffle=True, collate_fn=collate, generator=g)
+        g = torch.Generator().manual_seed(self.seed)  # the order, and (as shuffle=True drew it) the loader's base seed
+        order = RandomSampler(self._train, generator=g)
+        batches = ShardedBatchSampler(order, self.batch_size, drop_last=False, **process_share(self.trainer))
+        return DataLoader(self._train, batch_sampler=batches, collate_fn=collate, generator=g)
 
     def val_dataloader(self) -> DataLoader:
         assert self._val is not None

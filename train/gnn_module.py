@@ -76,13 +76,15 @@ class GNNScorerLitModule(L.LightningModule):
         rank = torch.cat([v["rank"] for v in self._val])
         prior = torch.cat([v["prior_rank"] for v in self._val])
         whole = torch.cat([v["whole"] for v in self._val])
-        self.log("val/loss", sum(v["loss"] for v in self._val) / len(rank))
+        # under DDP every process validates the whole set on the same weights: the mean over them is the value
+        self.log("val/loss", sum(v["loss"] for v in self._val) / len(rank), sync_dist=True)
         self._val.clear()
         for name, mask in (("all", torch.ones_like(whole)), ("whole", whole), ("object-only", ~whole)):
             if mask.any():
                 for k in (1, 3):
-                    self.log(f"val/{name}/top{k}", 100.0 * (rank[mask] < k).float().mean(), prog_bar=k == 1)
-                    self.log(f"val/{name}/likelihood_top{k}", 100.0 * (prior[mask] < k).float().mean())
+                    top = 100.0 * (rank[mask] < k).float().mean()
+                    self.log(f"val/{name}/top{k}", top, prog_bar=k == 1, sync_dist=True)
+                    self.log(f"val/{name}/likelihood_top{k}", 100.0 * (prior[mask] < k).float().mean(), sync_dist=True)
 
     def configure_optimizers(self) -> dict[str, Any]:
         return adamw_warmup_cosine(self, self.optim)

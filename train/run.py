@@ -260,6 +260,8 @@ def fit_and_export(cfg: DictConfig, prepare: Callable[[DictConfig], Job]) -> dic
     trainer.fit(job.module, datamodule=job.datamodule)  # with the data set-up Lightning runs (the SRP's)
     fit_s = time.perf_counter() - fit_started
     metrics: dict[str, Any] = {k: round(float(v), 5) for k, v in trainer.callback_metrics.items()}
+    if not trainer.is_global_zero:  # DDP: every process holds the same weights; the first evaluates and exports
+        return metrics
 
     model = job.module.model.eval()
     sections, after = job.finish(model)
@@ -279,7 +281,8 @@ def fit_and_export(cfg: DictConfig, prepare: Callable[[DictConfig], Job]) -> dic
             **job.training,
             "epochs": trainer.current_epoch,
             "steps": trainer.global_step,
-            "batch_size": job.datamodule.batch_size,
+            "batch_size": job.datamodule.batch_size,  # the effective batch, shared by the processes
+            "processes": trainer.world_size,
             "threads": torch.get_num_threads(),
             "fit_seconds": round(fit_s, 1),
             "total_seconds": round(total_s, 1),

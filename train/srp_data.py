@@ -4,7 +4,8 @@ A batch is ``B`` pose pairs (both boxes in the pair's frame, and which base rela
 hold there) plus one text feature per training phrase (augmented for training, clean
 for validation); the module scores every pair against every phrase. Everything is
 drawn from generators seeded by ``seed``, and batches are served in a seeded order in
-the main process, so a run is reproducible.
+the main process, so a run is reproducible; under DDP each process takes its share of each
+batch (``train.batches``) and draws the same phrases, so N processes step as one does.
 """
 
 from __future__ import annotations
@@ -23,6 +24,7 @@ from data_synth.pose_pairs import PosePairConfig, PosePairs, generate
 from ovsg.encoders.base import TextEncoder, create_encoder
 from ovsg.models.srp import PHRASE_SLOT
 from ovsg.spatial.phrases import HELDOUT_TABLE, TRAIN_TABLE, load_phrase_table
+from train.batches import ShardedBatchSampler, process_share
 
 log = logging.getLogger(__name__)
 
@@ -146,7 +148,8 @@ class SRPDataModule(L.LightningDataModule):
     def train_dataloader(self) -> DataLoader:
         assert self.train_set is not None, "setup() first"
         order = RandomSampler(self.train_set, generator=torch.Generator().manual_seed(self.seed))
-        return DataLoader(self.train_set, sampler=BatchSampler(order, self.batch_size, drop_last=True), batch_size=None)
+        batches = ShardedBatchSampler(order, self.batch_size, drop_last=True, **process_share(self.trainer))
+        return DataLoader(self.train_set, sampler=batches, batch_size=None)
 
     def val_dataloader(self) -> DataLoader:
         assert self.val_set is not None, "setup() first"

@@ -79,9 +79,10 @@ class SRPLitModule(L.LightningModule):
         logits = torch.cat([v[0] for v in self._val])
         target = torch.cat([v[1] for v in self._val])
         self._val.clear()
-        self.log("val/loss", F.binary_cross_entropy_with_logits(logits, target))
-        self.log("val/acc", 100.0 * ((logits > 0).float() == target).float().mean(), prog_bar=True)
-        self.log("val/auroc", binary_auroc(logits.numpy(), target.numpy().astype(bool)))
+        # under DDP every process validates the whole set on the same weights: the mean over them is the value
+        self.log("val/loss", F.binary_cross_entropy_with_logits(logits, target), sync_dist=True)
+        self.log("val/acc", 100.0 * ((logits > 0).float() == target).float().mean(), prog_bar=True, sync_dist=True)
+        self.log("val/auroc", binary_auroc(logits.numpy(), target.numpy().astype(bool)), sync_dist=True)
 
     def configure_optimizers(self) -> dict[str, Any]:
         return adamw_warmup_cosine(self, self.optim)
