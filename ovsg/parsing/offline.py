@@ -50,6 +50,7 @@ from typing import Any
 
 from ovsg.parsing import lexicon as lx
 from ovsg.parsing.base import PARSERS, ParsedQuery, QueryParser
+from ovsg.parsing.spelling import scene_spelling, split_compound
 from ovsg.parsing.vocabulary import SceneVocabulary
 from ovsg.query.graph import QueryEdge, QueryGraph, QueryNode, Viewpoint
 from ovsg.quoting import clip, excerpt
@@ -166,8 +167,8 @@ def read_query(text: str, vocabulary: SceneVocabulary | None = None) -> ParsedQu
         clean = clean[1:-1].strip()  # a query wrapped in quotes: "'the mug on the shelf'"
     if not re.search(r"[A-Za-z]", clean):
         raise ValueError(f"the query {excerpt(text)} has no words; say what to find, e.g. 'the cup on the table'")
-    tokens = _tokens(clean)
     vocabulary = vocabulary or SceneVocabulary()
+    tokens = _spelled(_tokens(clean), vocabulary)
     _check_known_words(text, tokens, vocabulary)
     return _Reader(text, tokens, vocabulary).read()
 
@@ -194,6 +195,27 @@ def _tokens(text: str) -> list[_Tok]:
         out.append(_Tok(word, raw, t.tag_, t.lemma_.lower(), raw[:1].isupper() and not raw.isupper(), initial, joined))
         initial = word in _SENTENCE_END
         joined = False
+    return out
+
+
+def _spelled(tokens: list[_Tok], vocabulary: SceneVocabulary) -> list[_Tok]:
+    """Tokens with misspelt scene words spelt as the scene spells them ("the chiar" in a room with chairs)."""
+    scene_words = {w for name in vocabulary.agents | vocabulary.regions | vocabulary.objects for w in name.split()}
+    if not scene_words:
+        return tokens
+    english = _dictionary()[1]
+    names = vocabulary.multiword_names()
+    out: list[_Tok] = []
+    for tok in tokens:
+        parts = split_compound(tok.word, names)
+        if parts is not None:  # "the trashcan" where the scene has a "trash can"
+            out.extend(
+                replace(tok, word=w, lemma=w, tag="NN", initial=tok.initial and not k) for k, w in enumerate(parts)
+            )
+            continue
+        known = tok.word in english or tok.lemma in english or tok.word in scene_words or not tok.word.isalpha()
+        spelt = None if known or (tok.title and not tok.initial) else scene_spelling(tok.word, scene_words)
+        out.append(tok if spelt is None else replace(tok, word=spelt, lemma=spelt, tag="NN"))
     return out
 
 
@@ -1157,6 +1179,8 @@ class _Reader:
             name.pop()  # "the striped" names nothing; "bottle of" is "bottle" (but "the remote" tagged JJ is kept)
         if not name:
             return None
+        name, skipped_superlative = self._run_on_to_scene_name(name)
+        superlative = superlative or skipped_superlative
         collective = [k for k in range(len(name) - 2) if self.words[name[k]] in lx.COLLECTIVE_NOUNS]
         labels = {self._name_text(name, singular) for singular in (True, False)}
         if collective and self.words[name[collective[0] + 1]] == "of" and not labels & self.vocab.objects:
@@ -1184,6 +1208,44 @@ class _Reader:
             self._node(possessor, "possessor") if possessor else None,
             "dislike" if least else (possessive_verb or "own"),
             rank if superlative is not None else 1,
+        )
+
+    def _run_on_to_scene_name(self, name: list[int]) -> tuple[list[int], str | None]:
+        """A name whose last word the scene does not hold runs on to a scene name a few words ahead.
+
+        The tagger cuts people's noun phrases at a word it took for the head: "the tan or grey
+        looking couch", "the much larger bookshelf", "a 3 tier wall mounted shelf". When the room
+        has a couch (a shelf), the phrase is about it; the words skipped give its attributes and a
+        comparative ("larger") its superlative. Returns the name and that superlative.
+        """
+        last = name[-1]
+        if not self.scene_words or self.words[last] in self.scene_words or self._in_compound(last):
+            return name, None
+        for j in range(last + 1, min(last + 1 + _RUN_ON_REACH, len(self.toks))):
+            word = self.words[j]
+            if word in self.scene_words and self._spatial_at(j) is None:
+                start = next((k for k in range(last + 1, j) if self._compound_at(k) == j + 1), j)
+                skipped = [*name, *range(last + 1, start)]
+                kept = [k for k in skipped if self.words[k] in lx.ATTRIBUTE_WORDS | lx.COLOUR_SHADES or self._shaped(k)]
+                superlative = next(
+                    (lx.SUPERLATIVE_WORDS[self.words[k]] for k in skipped if self.words[k] in lx.SUPERLATIVE_WORDS),
+                    None,
+                )
+                return [*kept, *range(start, j + 1)], superlative
+            if self._tag_at(j) in _RUN_ON_STOPS or word in _RUN_ON_STOP_WORDS or self._relation_ahead(j):
+                break
+            if not word[:1].isalnum() or (word in {"and", "or"} and not self._describes(j - 1)):
+                break  # "the tub and toilet", "washer/dryer": two things, not one phrase
+        return name, None
+
+    def _describes(self, k: int) -> bool:
+        """Whether token ``k`` is a word that says what a thing is like (colour, size, material, adjective)."""
+        return self.words[k] in lx.ATTRIBUTE_WORDS | lx.COLOUR_SHADES or self._tag_at(k) in {"JJ", "JJR", "JJS"}
+
+    def _shaped(self, k: int) -> bool:
+        """Whether token ``k`` is part of a shape word written with a hyphen ("l-shaped")."""
+        return (self.words[k] == "shaped" and self.toks[k].joined) or (
+            self._at_word(k + 1, "shaped") and self.toks[k + 1].joined
         )
 
     def _direction_at(self, i: int) -> tuple[str, int] | None:
@@ -1236,6 +1298,8 @@ class _Reader:
         tok, word = self.toks[i], self.words[i]
         if not name and word in lx.COLLECTIVE_NOUNS and self._at_word(i + 1, "of"):
             return True  # "the set of sinks" ("set" is also a placement verb)
+        if word in lx.GLUE and self._glue_names_thing(i, name):
+            return True  # "the stand is wood", "an aluminum can": the scene has stands and cans
         if not word[:1].isalnum() or word in lx.GLUE or word in lx.PRONOUNS or self._relation_ahead(i):
             return False
         if word in lx.ABSTRACT_VERB_FORMS and name:  # "Luffy dislikes", whatever the tagger says
@@ -1264,6 +1328,19 @@ class _Reader:
         if self._noun_at(i + 1, False) or (tok.tag == "JJ" and self._at_word(i + 1, "one")):
             return True
         return tok.tag == "JJ" and not any(self._noun_like(k) for k in name) and self._dictionary_noun(i)
+
+    def _glue_names_thing(self, i: int, name: list[int]) -> bool:
+        """Whether a word that usually glues a clause ("stand", "can", "set") is here a noun the scene
+        names: after an article or adjectives, before no verb or article, with no scene name read yet."""
+        if self.words[i] not in self.scene_words or self.words[i] not in _dictionary()[0]:
+            return False
+        if any(self.words[k] in self.scene_words for k in name):
+            return False  # "the chair can be moved"
+        before = self.toks[i - 1] if i else None
+        if not name and (before is None or not (before.tag in {"DT", "PRP$", "JJ"} or before.word in lx.DETERMINERS)):
+            return False
+        after = self._tag_at(i + 1)
+        return after not in {"VB", "DT", "TO", "PRP", "PRP$", "RB"} and not self._at_word(i + 1, "be", "not", "you")
 
     def _noun_like(self, i: int) -> bool:
         return self._is_noun(i) or self._in_compound(i)
@@ -1474,6 +1551,10 @@ def _other(node: QueryNode) -> QueryNode:
 _POSITION_WORDS = frozenset(lx.UNARY_DIRECTIONS) | lx.PREDICATE_NON_ATTRIBUTES
 _ITS_DIRECTION = lx.compile_pattern("to|on|at|in its " + "|".join(lx.ITS_DIRECTIONS) + " hand? side?")
 _OTHER_TWO = lx.compile_pattern("the? other two|2 ones?")
+#: How far past a name its phrase may run on to a scene name, and what ends the search.
+_RUN_ON_REACH = 6
+_RUN_ON_STOPS = frozenset({"DT", "IN", "PRP", "PRP$", "WDT", "WP", "VBZ", "VBP", "VBD", "MD", "TO", ",", ".", ":"})
+_RUN_ON_STOP_WORDS = frozenset({"that", "which", "who", "is", "are", "was", "were", "be", "has", "have", "with", "of"})
 #: Words after which an adjective says what the entity is like ("it is brown").
 _COPULAS = frozenset({"is", "are", "was", "were", "'s", "be", "am", "looks", "look", "seems", "appears", "remains"})
 _ALONE = (lx.compile_pattern("all? alone|isolated|solitary"), lx.compile_pattern("by|on itself|its own?"))

@@ -11,6 +11,7 @@ import pytest
 
 from ovsg.parsing import OfflineParser
 from ovsg.parsing.offline import read_query
+from ovsg.parsing.vocabulary import SceneVocabulary
 from ovsg.query.dsl import parse_dsl
 
 
@@ -229,3 +230,36 @@ def test_typos_and_adjectives(parser: OfflineParser, text: str, expected: str) -
 def test_what_a_later_sentence_could_not_attach_is_reported() -> None:
     report = read_query("the bench. there is a cat on the sofa.")
     assert any("cat" in item for item in report.unread)
+
+
+ROOM = SceneVocabulary(
+    objects=frozenset({"armchair", "bookcase", "lamp", "stand", "can", "desk", "wastebasket", "waste bin", "sink"})
+)
+
+
+@pytest.mark.parametrize(
+    "text, expected",
+    [
+        # a misspelt word read as the scene's word; an English word is never respelt
+        ("the armchiar by the lamp", "target @ armchair; armchair -- by -- lamp"),
+        ("the lamp on the dsk", "target @ lamp; lamp -- on -- desk"),
+        ("the bookcsae next to the wastebasket", "target @ bookcase; bookcase -- next to -- wastebasket"),
+        ("the wastebin under the sink", "target @ waste bin; waste bin -- under -- sink"),
+        ("the lamp by the disk", "target @ lamp; lamp -- by -- disk"),
+        # words that usually glue a clause, as nouns the scene holds
+        ("the stand is metal. it is left of the desk.", "target @ stand (metal); stand (metal) -- left of -- desk"),
+        ("an aluminium can on the desk", "target @ can (aluminium); can (aluminium) -- on -- desk"),
+        ("the lamp can be seen on the desk", "target @ lamp; lamp -- on -- desk"),
+        # a phrase the tagger cut early runs on to the scene's name
+        ("the blue or teal looking armchair", "target @ armchair (blue, teal)"),
+        ("the far wider bookcase", "target @ bookcase; bookcase -- widest [superlative]"),
+        (
+            "the plastic and metal desk by the sink",
+            "target @ desk (metal, plastic); desk (metal, plastic) -- by -- sink",
+        ),
+        ("a u-shaped dark red and white armchair", "target @ armchair (dark red, u-shaped, white)"),
+        ("the mug between the jug and lamp", "target @ mug; mug -- between -- jug & lamp"),
+    ],
+)
+def test_names_read_against_the_scene(text: str, expected: str) -> None:
+    assert read_query(text, ROOM).graph == parse_dsl(expected), text
