@@ -40,13 +40,14 @@ def prepare(cfg: DictConfig) -> Job:
 
     from train.gnn_module import GNNScorerLitModule
     from train.optim import OptimConfig
-    from train.run import Job, arch_config, dataclass_from
+    from train.run import Job, arch_config, dataclass_from, seed_model_init
 
     optim = dataclass_from(OptimConfig, cfg.optim, "optim")
     started = time.perf_counter()
     datamodule = instantiate(cfg.data)
     datamodule.setup("fit")
     data_s = time.perf_counter() - started
+    seed_model_init(cfg.seed)
     module = GNNScorerLitModule(arch_config(cfg), optim)
     objective = "listwise softmax cross-entropy over each query's candidates"
     training = {"objective": objective, "data_seconds": round(data_s, 1)}

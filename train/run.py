@@ -216,6 +216,19 @@ def start_run(cfg: DictConfig) -> str:
     return sha
 
 
+def seed_model_init(seed: int) -> None:
+    """Seed torch just before the model is built, so its initial weights follow from ``seed`` alone.
+
+    Loading an encoder or a checkpoint builds modules (initialised, then overwritten) and so draws from
+    the global generator, but only in the process that loads it first: without this, a run started in
+    a fresh process and the same run after another one in the same process (a test session, a sweep's
+    worker) began from different weights.
+    """
+    import torch
+
+    torch.manual_seed(seed)
+
+
 class _NoTips(logging.Filter):
     """Drops Lightning's advertisements ("💡 Tip: ... try installing litlogger")."""
 

@@ -40,7 +40,7 @@ def prepare(cfg: DictConfig) -> Job:
 
     from ovsg.encoders.base import create_encoder
     from train.optim import OptimConfig
-    from train.run import Job, arch_config, dataclass_from
+    from train.run import Job, arch_config, dataclass_from, seed_model_init
     from train.srp_module import SRPLitModule, SRPLoss
 
     optim = dataclass_from(OptimConfig, cfg.optim, "optim")
@@ -48,6 +48,7 @@ def prepare(cfg: DictConfig) -> Job:
     encoder_spec = _encoder_spec(cfg)
     encoder = create_encoder(encoder_spec["name"], **{k: v for k, v in encoder_spec.items() if k != "name"})
     config = arch_config(cfg, text_dim=encoder.dim)
+    seed_model_init(cfg.seed)
     module = SRPLitModule(config, optim, loss)
     # the phrase templates are the model's (its card): the data module encodes the phrases with them
     datamodule = instantiate(cfg.data, encoder=encoder_spec, phrase_templates=list(config.phrase_templates))

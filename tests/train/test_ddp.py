@@ -71,13 +71,12 @@ def test_two_gloo_processes_train_what_one_process_trains(tmp_path: Path) -> Non
     out = subprocess.run(command, capture_output=True, text=True, timeout=600, env=env, cwd=tmp_path)
     assert out.returncode == 0, out.stderr[-3000:]
     assert (tmp_path / "ddp" / "train_ddp_process_1.log").is_file()  # the second process ran
+    card = json.loads((tmp_path / "ddp" / "srp_base_v2.json").read_text())
     single = compose("srp", [f"paths.output_dir={tmp_path / 'one'}", *RUN])
     metrics = train(single)
-    card = json.loads((tmp_path / "ddp" / "srp_base_v2.json").read_text())
     assert card["training"]["processes"] == 2 and card["training"]["steps"] == 4 and card["seed"] == 3
-    ddp, one = load(tmp_path / "ddp" / "srp_base_v2.safetensors"), load(single.export_path)
-    ddp_state, one_state = ddp.state_dict(), one.state_dict()
-    assert ddp_state.keys() == one_state.keys()
-    worst = max(float((ddp_state[k] - one_state[k]).abs().max()) for k in one_state)
+    ddp, one = load(tmp_path / "ddp" / "srp_base_v2.safetensors").state_dict(), load(single.export_path).state_dict()
+    assert ddp.keys() == one.keys()
+    worst = max(float((ddp[k] - one[k]).abs().max()) for k in one)
     assert worst <= ATOL, f"DDP and one-process weights differ by {worst:.2e}"
     assert card["metrics"]["val/loss"] == pytest.approx(metrics["val/loss"], abs=1e-4)
