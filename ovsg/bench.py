@@ -1,193 +1,32 @@
-"""``ovsg bench``: graph build time and match latency on synthetic and ScanNet scenes.
+"""``ovsg bench``: graph build time, match latency and peak memory on synthetic and ScanNet scenes.
 
-Synthetic scenes are rooms of furniture with small objects resting on it, laid out
-on a grid so that a 10,000-object scene is a building of ~400 rooms. Queries are
-drawn from each scene with the geometric rules (a relation that really holds
-between the target and a nearby object), so every query has real context to match.
+The synthetic scenes (``ovsg.benchmarks.synthetic``) are floors of furnished rooms, a
+10,000-object scene ~400 rooms, plus a building of several storeys at 100,000 objects; their
+queries are drawn with the geometric rules, so every query has real context to match.
 """
 
 from __future__ import annotations
 
 import logging
+import resource
+import sys
 import time
 from pathlib import Path
 
 import numpy as np
 
+from ovsg.benchmarks.synthetic import sample_queries, synthetic_scene
 from ovsg.encoders.encoder_set import EncoderSet
-from ovsg.graph.box import box_from_center_size, box_from_position, box_gap
-from ovsg.graph.scene_graph import Node, Relation
 from ovsg.grounding.config import GroundingConfig
 from ovsg.grounding.engine import Grounder
-from ovsg.query.graph import QueryEdge, QueryGraph, QueryNode
+from ovsg.query.graph import QueryGraph
 from ovsg.scenes.scannet import ScanNetScenes
 from ovsg.scenes.spec import SceneSpec
-from ovsg.spatial.rules import holds
 
 log = logging.getLogger(__name__)
 
-ROOM_TYPES = ("kitchen", "bedroom", "office", "living room", "bathroom")
-FURNITURE = {"table": (1.2, 0.8, 0.75), "desk": (1.4, 0.7, 0.75), "shelf": (1.0, 0.35, 1.8), "cabinet": (0.8, 0.5, 0.9)}
-FLOOR_OBJECTS = {
-    "chair": (0.5, 0.5, 0.9),
-    "trash can": (0.35, 0.35, 0.5),
-    "floor lamp": (0.4, 0.4, 1.6),
-    "box": (0.4, 0.4, 0.4),
-}
-SMALL_OBJECTS = {
-    "cup": (0.09, 0.09, 0.11),
-    "book": (0.2, 0.15, 0.04),
-    "laptop": (0.35, 0.25, 0.03),
-    "bottle": (0.08, 0.08, 0.25),
-    "plant": (0.3, 0.3, 0.4),
-    "bowl": (0.18, 0.18, 0.08),
-    "phone": (0.08, 0.15, 0.01),
-}
-ROOM_SIZE = 6.0
 #: Pose pairs of one SRP batch: every candidate-neighbour pair of a 130-object scene (16 neighbours each).
 SRP_BATCH = 130 * 16
-OBJECTS_PER_ROOM = 25
-#: Relations tried, in order, when turning a (target, anchor) pair into a query edge.
-QUERY_RELATIONS = (("on",), ("under",), ("left",), ("right",), ("front",), ("behind",), ("near",))
-RELATION_PHRASES = {
-    "on": "on",
-    "under": "under",
-    "left": "left of",
-    "right": "right of",
-    "front": "in front of",
-    "behind": "behind",
-    "near": "near",
-}
-
-
-def synthetic_scene(n_objects: int, rng: np.random.Generator) -> SceneSpec:
-    """A building of rooms with ``n_objects`` objects, one region per room, and agents with preferences."""
-    nodes: list[Node] = []
-    relations: list[Relation] = []
-    rooms = max(1, int(np.ceil(n_objects / OBJECTS_PER_ROOM)))
-    side = int(np.ceil(np.sqrt(rooms)))
-    small_ids: list[int] = []
-    for r in range(rooms):
-        ox, oy = (r % side) * ROOM_SIZE, (r // side) * ROOM_SIZE
-        room_type = ROOM_TYPES[int(rng.integers(len(ROOM_TYPES)))]
-        nodes.append(
-            Node(
-                id=f"room{r}",
-                type="region",
-                text=room_type,
-                box=np.array([ox, oy, 0, ox + ROOM_SIZE, oy + ROOM_SIZE, 3.0]),
-            )
-        )
-        budget = min(OBJECTS_PER_ROOM, n_objects - r * OBJECTS_PER_ROOM)
-        tops = []
-        for slot in range(budget):
-            if slot < 4:
-                label = list(FURNITURE)[int(rng.integers(len(FURNITURE)))]
-                size = np.asarray(FURNITURE[label])
-                cx, cy = 0.8 + slot * 1.4, rng.uniform(1.0, 5.0)
-                center = (ox + cx, oy + cy, size[2] / 2)
-                tops.append(box_from_center_size(center, size))
-            elif slot < 10 or not tops:
-                label = list(FLOOR_OBJECTS)[int(rng.integers(len(FLOOR_OBJECTS)))]
-                size = np.asarray(FLOOR_OBJECTS[label])
-                center = (
-                    ox + rng.uniform(0.5, 5.5),
-                    oy + rng.uniform(0.3, 0.9) if slot % 2 else oy + rng.uniform(5.1, 5.7),
-                    size[2] / 2,
-                )
-            else:
-                label = list(SMALL_OBJECTS)[int(rng.integers(len(SMALL_OBJECTS)))]
-                size = np.asarray(SMALL_OBJECTS[label])
-                top = tops[int(rng.integers(len(tops)))]
-                center = (
-                    rng.uniform(top[0] + 0.1, top[3] - 0.1),
-                    rng.uniform(top[1] + 0.05, top[4] - 0.05),
-                    top[5] + size[2] / 2,
-                )
-                small_ids.append(len(nodes))
-            box = tops[-1] if slot < 4 else box_from_center_size(center, size)
-            nodes.append(Node(id=len(nodes), type="object", text=label, box=box))
-    for a in range(max(1, rooms // 2)):
-        name = f"agent {a}"
-        r = int(rng.integers(rooms))
-        nodes.append(
-            Node(
-                id=name,
-                type="agent",
-                text=name,
-                box=box_from_position(((r % side) * ROOM_SIZE + 3, (r // side) * ROOM_SIZE + 3, 0)),
-            )
-        )
-        for predicate in ("likes", "dislikes", "owns"):
-            if small_ids:
-                target = small_ids[int(rng.integers(len(small_ids)))]
-                relations.append(Relation(subject=name, predicate=predicate, object=str(nodes[target].id)))
-    return SceneSpec(name=f"synthetic-{n_objects}", nodes=nodes, relations=relations)
-
-
-def sample_queries(spec: SceneSpec, n: int, rng: np.random.Generator) -> list[QueryGraph]:
-    """Queries whose relations hold in the scene (checked with the geometric rules), in a mix of kinds.
-
-    Besides the target's relation to a nearby object, its room and an agent's relation, a query
-    may carry what people add: a chain (the anchor's own relation to its nearest object), a
-    negated relation (one that the rules say fails) and a size attribute (the larger or smaller
-    half of the target's label), so the timings cover query trees and attributes.
-    """
-    objects = [node for node in spec.nodes if node.type == "object"]
-    regions = [node for node in spec.nodes if node.type == "region"]
-    boxes = np.stack([o.box for o in objects])
-    volumes = np.prod(boxes[:, 3:] - boxes[:, :3], axis=1)
-    labels = np.array([o.text for o in objects])
-    stated = {r.object: r for r in spec.relations}
-    queries = []
-    for i in rng.permutation(len(objects))[: 4 * n]:
-        target = objects[int(i)]
-        same = labels == target.text
-        size = "large" if volumes[i] >= np.median(volumes[same]) else "small"
-        t = QueryNode(target.text, attributes=(size,) if same.sum() > 1 and rng.random() < 0.3 else ())
-        edges = []
-        anchor_edge = _holding_edge(objects, boxes, int(i), t)
-        if anchor_edge is not None:
-            edges.append(anchor_edge[0])
-            if rng.random() < 0.5:  # a chain: the anchor's own relation
-                chain = _holding_edge(objects, boxes, anchor_edge[1], anchor_edge[0].object, avoid=target.text)
-                if chain is not None:
-                    edges.append(chain[0])
-        room = next((r for r in regions if holds(("in",), target.box[None], r.box[None])[0]), None)
-        if room is not None and rng.random() < 0.5:
-            edges.append(QueryEdge(t, "in", QueryNode(room.text, "region")))
-        if target.key in stated:
-            rel = stated[target.key]
-            agent = next(node for node in spec.nodes if node.key == rel.subject)
-            edges.append(QueryEdge(QueryNode(agent.text, "agent"), rel.predicate, t, "abstract"))
-        if edges and rng.random() < 0.25:  # a negated relation: "not under" a label it is not under
-            other = labels[int(rng.integers(len(labels)))]
-            anchors = boxes[labels == other]
-            if (
-                other != target.text
-                and not holds(("under",), np.broadcast_to(target.box, anchors.shape), anchors).any()
-            ):
-                edges.append(QueryEdge(t, "under", QueryNode(other), negated=True))
-        if edges:
-            queries.append(QueryGraph(t, tuple(edges)))
-        if len(queries) == n:
-            break
-    return queries
-
-
-def _holding_edge(
-    objects: list[Node], boxes: np.ndarray, i: int, subject: QueryNode, avoid: str = ""
-) -> tuple[QueryEdge, int] | None:
-    """A relation that holds from object ``i`` to one of its 5 nearest objects of another label, and that object."""
-    gaps = box_gap(boxes, boxes[i][None])
-    for j in np.argsort(gaps)[1:6]:
-        anchor = objects[int(j)]
-        if anchor.text in (objects[i].text, avoid, subject.name):
-            continue
-        rel = next((r for r in QUERY_RELATIONS if holds(r, boxes[i][None], boxes[j][None])[0]), None)
-        if rel:
-            return QueryEdge(subject, RELATION_PHRASES[rel[0]], QueryNode(anchor.text)), int(j)
-    return None
 
 
 def time_scene(
@@ -211,15 +50,32 @@ def time_scene(
         "build_ms": round(build_ms, 2),
         "p50_ms": round(float(np.percentile(times, 50)), 3),
         "p95_ms": round(float(np.percentile(times, 95)), 3),
+        "peak_rss_mib": peak_rss_mib(),
     }
 
 
+def peak_rss_mib() -> float:
+    """The process's peak resident memory so far (``ru_maxrss``), in MiB: encoders, scorers, scenes and graphs."""
+    peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    return round(peak / (2**20 if sys.platform == "darwin" else 2**10), 1)  # bytes on macOS, KiB on Linux
+
+
 def run_benchmark(
-    sizes: list[int], queries: int = 50, seed: int = 0, data_root: str | Path | None = None, method: str = "likelihood"
+    sizes: list[int],
+    queries: int = 50,
+    seed: int = 0,
+    data_root: str | Path | None = None,
+    method: str = "likelihood",
+    building: int = 0,
+    floors: int = 10,
 ) -> dict[str, object]:
-    """Build and match timings for synthetic scenes of ``sizes`` objects and the largest ScanNet scan."""
+    """Build and match timings for synthetic scenes of ``sizes`` objects, the largest ScanNet scan and, when
+    ``building`` > 0, a building of that many objects on ``floors`` storeys (timed last, so its row's peak
+    memory is the building's)."""
     if not sizes or min(sizes) < 1:
         raise ValueError(f"scene sizes must be positive integers, got {sizes}")
+    if building < 0:
+        raise ValueError(f"--building is a number of objects (0: no building row), got {building}")
     config = GroundingConfig(method=method)
     t0 = time.perf_counter()
     encoders = EncoderSet.from_config()
@@ -238,6 +94,10 @@ def run_benchmark(
     for n in sizes:
         rng = np.random.default_rng(seed)
         spec = synthetic_scene(n, rng)
+        rows.append(time_scene(spec, encoders, sample_queries(spec, queries, rng), config))
+    if building:
+        rng = np.random.default_rng(seed)
+        spec = synthetic_scene(building, rng, floors=floors)
         rows.append(time_scene(spec, encoders, sample_queries(spec, queries, rng), config))
     from ovsg.evaluation.parse_eval import REAL_BENCHMARK, load_benchmark, load_real_benchmark
     from ovsg.evaluation.srp_eval import time_srp_batch

@@ -15,6 +15,7 @@ from collections.abc import Sequence
 from typing import Any
 
 from ovsg import __version__
+from ovsg.encoders.instance_options import add_instance_encoder_arguments, encoder_config
 from ovsg.grounding.config import (
     GroundingConfig,
     add_ablate_argument,
@@ -89,6 +90,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     ground.add_argument("--top-k", type=int, default=5)
     ground.add_argument("--json", action="store_true", help="print JSON")
+    add_instance_encoder_arguments(ground)
 
     demo = sub.add_parser(
         "demo", parents=[common], help="ground the example queries on the bundled demo scene, baseline vs OVSG-L"
@@ -112,6 +114,14 @@ def build_parser() -> argparse.ArgumentParser:
     bench.add_argument(
         "--sizes", type=int, nargs="+", default=[100, 1000, 10000], help="synthetic scene sizes (objects)"
     )
+    bench.add_argument(
+        "--building",
+        type=int,
+        default=100_000,
+        metavar="OBJECTS",
+        help="objects of the multi-floor building row (default: 100,000; 0: no building row)",
+    )
+    bench.add_argument("--floors", type=int, default=10, help="storeys of the building row (1-10, default: 10)")
     bench.add_argument("--queries", type=int, default=50, help="queries per scene")
     bench.add_argument("--seed", type=int, default=0)
     bench.add_argument("--data-root", default=None, help="for the ScanNet scene row (skipped when the data is absent)")
@@ -174,12 +184,13 @@ def _ground(args: argparse.Namespace) -> int:
 
     # everything the user typed is checked before any encoder or checkpoint loads: a typo fails at once
     config = GroundOptions.from_args(args).config()
+    encoders = encoder_config(args)
     spec = ovsg.load_scene_spec(args.scene, data_root=args.data_root)
     vocabulary = SceneVocabulary.from_spec(spec)
     parsed = parse_query_with_report(args.query, args.parser, vocabulary, dsl=True if args.dsl else None)
     query = parsed.graph
     spatial = config.create_spatial_scorer()
-    results = ovsg.Grounder(spec.build(ovsg.EncoderSet.from_config()), config, spatial).ground(query)
+    results = ovsg.Grounder(spec.build(ovsg.EncoderSet.from_config(encoders)), config, spatial).ground(query)
     if args.json:
         print(json.dumps(ground_document(args.query, query, parsed.unread, args.method, results), indent=2))
         return 0
@@ -203,12 +214,14 @@ def _ground(args: argparse.Namespace) -> int:
 
 def _ground_batch(args: argparse.Namespace) -> int:
     from ovsg.batch import ground_batch, read_queries, write_batch
+    from ovsg.encoders.encoder_set import EncoderSet
     from ovsg.session import GroundOptions, Session
 
     options = GroundOptions.from_args(args)
     options.config()  # a bad flag fails before the file or any encoder is read
+    encoders = encoder_config(args)
     queries = read_queries(args.queries)
-    session = Session(data_root=args.data_root)
+    session = Session(encoders=EncoderSet.from_config(encoders), data_root=args.data_root)
     scene = session.load(args.scene, name="batch").name
     out = sys.stdout if args.output is None else open(args.output, "w", encoding="utf-8")  # noqa: SIM115
     try:
@@ -323,16 +336,22 @@ def _bench(args: argparse.Namespace) -> int:
         return _bench_serve(args)
 
     report: dict[str, Any] = run_benchmark(
-        sizes=args.sizes, queries=args.queries, seed=args.seed, data_root=args.data_root
+        sizes=args.sizes,
+        queries=args.queries,
+        seed=args.seed,
+        data_root=args.data_root,
+        building=args.building,
+        floors=args.floors,
     )
     if args.json:
         print(json.dumps(report, indent=2))
         return 0
     print(f"encoders loaded in {report['encoder_load_s']:.2f} s")
-    print(f"{'scene':<28}{'objects':>8}{'build ms':>10}{'match p50 ms':>14}{'match p95 ms':>14}")
+    print(f"{'scene':<30}{'objects':>8}{'build ms':>10}{'match p50 ms':>14}{'match p95 ms':>14}{'peak MiB':>10}")
     for row in report["rows"]:
         print(
-            f"{row['scene']:<28}{row['objects']:>8}{row['build_ms']:>10.1f}{row['p50_ms']:>14.2f}{row['p95_ms']:>14.2f}"
+            f"{row['scene']:<30}{row['objects']:>8}{row['build_ms']:>10.1f}{row['p50_ms']:>14.2f}"
+            f"{row['p95_ms']:>14.2f}{row['peak_rss_mib']:>10.0f}"
         )
     parse = report["offline_parse"]
     print(f"offline parse (English -> query graph): p50 {parse['p50_ms']:.2f} ms, p95 {parse['p95_ms']:.2f} ms")

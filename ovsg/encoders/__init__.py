@@ -6,7 +6,7 @@ pyarrow) only when an encoder is built, so importing ``ovsg`` stays fast.
 
 from __future__ import annotations
 
-from ovsg.encoders.base import ENCODERS, TextEncoder, create_encoder
+from ovsg.encoders.base import ENCODERS, ImageTextEncoder, TextEncoder, create_encoder
 from ovsg.encoders.clip import ClipTextEncoder
 from ovsg.encoders.glove import GloveEncoder
 from ovsg.encoders.sentence import SentenceEncoder
@@ -15,6 +15,7 @@ __all__ = [
     "ENCODERS",
     "ClipTextEncoder",
     "GloveEncoder",
+    "ImageTextEncoder",
     "SentenceEncoder",
     "TextEncoder",
     "create_encoder",

@@ -84,6 +84,14 @@ class TextEncoder(ABC):
         return True
 
 
+class ImageTextEncoder(TextEncoder):
+    """The text tower of an image-text model (CLIP): its features compare with the model's image features,
+    so it can read query names against a scene's instance features."""
+
+    #: The model's trained temperature (CLIP: 100): nats of its zero-shot softmax per unit of cosine.
+    logit_scale: float
+
+
 _INSTANCES: dict[tuple[type[TextEncoder], tuple[tuple[str, object], ...]], TextEncoder] = {}
 
 

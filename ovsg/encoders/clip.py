@@ -7,7 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ovsg.encoders.base import ENCODERS, TextEncoder
+from ovsg.encoders.base import ENCODERS, ImageTextEncoder
 
 log = logging.getLogger(__name__)
 
@@ -16,7 +16,7 @@ _BATCH = 64
 
 
 @ENCODERS.register("clip")
-class ClipTextEncoder(TextEncoder):
+class ClipTextEncoder(ImageTextEncoder):
     """Encodes strings with the text tower of an open_clip model.
 
     No CLIP weights ship with ovsg, so ``pretrained`` is required: a local checkpoint
@@ -68,6 +68,7 @@ class ClipTextEncoder(TextEncoder):
         self._device = device
         self._model = open_clip.create_model(model, pretrained=pretrained, device=device).eval()
         self._tokenizer = open_clip.get_tokenizer(model)
+        self.logit_scale = float(self._model.logit_scale.detach().exp())
         log.info("loaded %s (dim %d) on %s", self.encoder_id, self.dim, device)
 
     def _encode_batch(self, texts: list[str]) -> np.ndarray:

@@ -3,7 +3,9 @@
 Spatial relations between scene nodes are not stored: any two nodes' boxes form a
 pose pair that a spatial scorer reads at query time. What is stored is what the
 user said (abstract relations such as "Zoro likes the mug") and the features of
-every node, encoded once when the graph is built.
+every node, encoded once when the graph is built: each distinct label once (a building
+repeats a few dozen labels 100,000 times), and apart from them the instance features
+(CLIP-aligned, from the scan) of the nodes that carry one.
 """
 
 from __future__ import annotations
@@ -35,6 +37,16 @@ class FeatureEncoder(Protocol):
     def encode_one(self, text: str) -> np.ndarray: ...
 
 
+class InstanceEncoder(FeatureEncoder, Protocol):
+    """A text encoder of an image-text model, whose text features compare with instance features.
+
+    ``logit_scale`` is the model's trained temperature (CLIP: 100): how many nats of its zero-shot
+    softmax one unit of cosine is worth.
+    """
+
+    logit_scale: float
+
+
 class GraphEncoders(Protocol):
     """The encoders a scene graph and its queries share, by role (``ovsg.encoders.EncoderSet`` is one).
 
@@ -44,6 +56,8 @@ class GraphEncoders(Protocol):
     def for_node_type(self, type_name: str) -> FeatureEncoder: ...
 
     def for_relation_type(self, type_name: str) -> FeatureEncoder: ...
+
+    def for_instance_features(self) -> InstanceEncoder | None: ...
 
 
 @dataclass(frozen=True, eq=False)
@@ -55,7 +69,7 @@ class Node:
     text: str
     box: np.ndarray  # (6,) min xyz, max xyz
     facing: np.ndarray | None = None  # (2,) unit xy direction the node's front faces, if known
-    feature: np.ndarray | None = None  # (D,) instance feature in the object encoder's space
+    feature: np.ndarray | None = None  # (D,) instance feature in the instance encoder's (CLIP) space
     points: np.ndarray | None = None  # (P,) point indices into the scan, for IoU_3D
     color: np.ndarray | None = None  # (3,) mean sRGB colour, 0-255, if known
 
@@ -72,6 +86,38 @@ class Relation:
     predicate: str
     object: str
     type: str = "abstract"
+
+
+@dataclass(frozen=True)
+class LabelTable:
+    """The distinct texts of one type's nodes and their text features.
+
+    Shapes:
+        texts: (U,); features: (U, D) unit rows; of_node: (N_t,) index into ``texts`` of each node,
+        aligned with ``SceneGraph.of_type``.
+    """
+
+    texts: tuple[str, ...]
+    features: np.ndarray
+    of_node: np.ndarray
+
+
+@dataclass(frozen=True)
+class InstanceFeatures:
+    """The instance features of one type's nodes that carry one, and how well each fits its own label.
+
+    Shapes:
+        rows: (F,) positions in ``SceneGraph.of_type`` of the nodes with a feature; features: (F, D)
+        unit rows; label_fit: (F,) cosine of each feature with the instance encoder's text feature of
+        the node's label (what "exactly its label" scores, the reference a query name is read against).
+    """
+
+    rows: np.ndarray
+    features: np.ndarray
+    label_fit: np.ndarray
+    #: The instance encoder's ``logit_scale`` and ``encoder_id``.
+    logit_scale: float
+    encoder_id: str
 
 
 @dataclass
@@ -134,26 +180,53 @@ class SceneGraph:
         for code, t in enumerate(self.types):
             self.type_code[self._of_type[t]] = code
             self.row_in_type[self._of_type[t]] = np.arange(len(self._of_type[t]))
-        self._features = {t: self._encode_type(t) for t in self.types}
+        self._labels = {t: self._encode_labels(t) for t in self.types}
+        self._instance = {t: self._instance_features(t) for t in self.types}
+        self._warn_unread_features()
         self.relations = self._relation_tables(relations)
 
     # ----------------------------------------------------------------- building
-    def _encode_type(self, type_name: str) -> np.ndarray:
-        """Unit features of every node of one type, rows aligned with ``of_type(type_name)``."""
+    def _encode_labels(self, type_name: str) -> LabelTable:
+        """Each distinct text of one type's nodes encoded once."""
+        texts = [self.nodes[i].text for i in self._of_type[type_name]]
+        distinct, of_node = np.unique(np.array(texts, dtype=object), return_inverse=True)
+        features = unit_rows(self.encoders.for_node_type(type_name).encode(list(distinct)))
+        return LabelTable(tuple(distinct), features, of_node.astype(np.int64))
+
+    def _instance_features(self, type_name: str) -> InstanceFeatures | None:
+        """The type's instance features with their label fits; None when none is given or no encoder reads them."""
         idx = self._of_type[type_name]
-        encoder = self.encoders.for_node_type(type_name)
-        rows = encoder.encode([self.nodes[i].text for i in idx])
-        for r, i in enumerate(idx):
-            given = self.nodes[i].feature
-            if given is None:
-                continue
+        rows = np.array([r for r, i in enumerate(idx) if self.nodes[i].feature is not None], dtype=np.int64)
+        encoder = self.encoders.for_instance_features()
+        if len(rows) == 0 or encoder is None:
+            return None
+        for r in rows:
+            given = self.nodes[idx[r]].feature
             if given.shape != (encoder.dim,):
                 raise ValueError(
-                    f"scene {self.name!r}, node {self.nodes[i].id!r}: feature has {given.size} numbers "
-                    f"but the {type_name} encoder {encoder.encoder_id} makes {encoder.dim}-d features"
+                    f"scene {self.name!r}, node {self.nodes[idx[r]].id!r}: its feature has {given.size} numbers but "
+                    f"the instance encoder {encoder.encoder_id} makes {encoder.dim}-d features; use the CLIP model "
+                    "the features were made with (--clip-model, --clip-checkpoint)"
                 )
-            rows[r] = given
-        return unit_rows(rows)
+        features = unit_rows(np.stack([self.nodes[idx[r]].feature for r in rows]))  # (F, D)
+        labels = self._labels[type_name]
+        own = labels.of_node[rows]  # (F,) each node's label
+        texts = unit_rows(encoder.encode(list(labels.texts)))  # (U, D) in the instance encoder's space
+        label_fit = np.einsum("fd,fd->f", features, texts[own])
+        return InstanceFeatures(rows, features, label_fit, float(encoder.logit_scale), encoder.encoder_id)
+
+    def _warn_unread_features(self) -> None:
+        """Say so when nodes carry instance features that no encoder reads (they are matched by label)."""
+        if self.encoders.for_instance_features() is not None:
+            return
+        carried = sum(1 for n in self.nodes if n.feature is not None)
+        if carried:
+            log.warning(
+                "scene %r: %d node(s) carry an instance feature, which no instance encoder reads; they are matched "
+                "by label (ovsg ground --encoder clip --clip-checkpoint PATH reads them)",
+                self.name,
+                carried,
+            )
 
     def _relation_tables(self, relations: list[Relation]) -> dict[str, RelationTable]:
         by_type: dict[str, list[Relation]] = {}
@@ -193,12 +266,17 @@ class SceneGraph:
         """Indices of the nodes of a type (empty when the scene has none). Shapes: (N_t,)."""
         return self._of_type.get(node_type(type_name).name, np.zeros(0, dtype=np.int64))
 
-    def features(self, type_name: str) -> np.ndarray:
-        """Shapes: (N_t, D) unit rows aligned with ``of_type(type_name)``."""
+    def labels(self, type_name: str) -> LabelTable:
+        """The distinct labels of a type's nodes and their text features (empty when the scene has none)."""
         name = node_type(type_name).name
-        if name not in self._features:
-            return np.zeros((0, self.encoders.for_node_type(name).dim), dtype=np.float32)
-        return self._features[name]
+        if name not in self._labels:
+            dim = self.encoders.for_node_type(name).dim
+            return LabelTable((), np.zeros((0, dim), dtype=np.float32), np.zeros(0, dtype=np.int64))
+        return self._labels[name]
+
+    def instance_features(self, type_name: str) -> InstanceFeatures | None:
+        """The instance features of a type's nodes, or None (none given, or no instance encoder)."""
+        return self._instance.get(node_type(type_name).name)
 
     def __repr__(self) -> str:
         counts = ", ".join(f"{len(self._of_type[t])} {t}" for t in self.types)

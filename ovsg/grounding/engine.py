@@ -30,6 +30,7 @@ from ovsg.graph.scene_graph import Node, SceneGraph
 from ovsg.graph.types import relation_type
 from ovsg.grounding.attributes import SAME_ATTRIBUTE, attribute_distances, read_attributes
 from ovsg.grounding.config import GroundingConfig
+from ovsg.grounding.instance_features import instance_distances, instance_text
 from ovsg.grounding.reading import read_query
 from ovsg.grounding.scene_names import SceneNames
 from ovsg.query.dsl import format_edge
@@ -127,6 +128,7 @@ class Grounder:
         self.scorer = SCORERS.get(self.config.method)
         self.spatial = spatial_scorer or self.config.create_spatial_scorer()
         self.names = SceneNames(graph)
+        self._read_by_feature = _read_by_feature(graph)  # (N,) whose names CLIP reads against an instance feature
         self._names_read: dict[QueryNode, tuple[np.ndarray, np.ndarray, np.ndarray]] = {}
 
     # ----------------------------------------------------------------- public
@@ -273,33 +275,49 @@ class Grounder:
         return self._names_read[node]
 
     def _read_names(self, node: QueryNode) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Scene nodes of a query node's type, their name distance 1 - dot, and the node distance a table records.
+        """Scene nodes of a query node's type, their name distance, and the node distance a table records.
 
-        The name is read with the attribute words no table scores (with all of them when attributes
-        are ablated; with its colour words for a node without a colour). With ``scene_names`` a label
-        of the name's own kind is distance 0 and the recorded distance is the name read against the
-        scene's labels (``SceneNames.relative``); without it the two are the same.
-        Shapes: (N_t,), (N_t,), (N_t,).
+        The name distance is 1 - dot with the node's label feature, read with the attribute words no
+        table scores (with all of them when attributes are ablated; with its colour words for a node
+        whose colour no table scores), or, for a node with an instance feature, CLIP's reading of the
+        name against it (``instance_features``). With ``scene_names`` a label of the name's own kind
+        is distance 0 and the recorded distance is the name read against the scene's labels
+        (``SceneNames.relative``); without it the two are the same. Each distinct label is compared
+        once and gathered per node. Shapes: (N_t,), (N_t,), (N_t,).
         """
         nodes = self.graph.of_type(node.type)
         if len(nodes) == 0:
             return nodes, np.zeros(0), np.zeros(0)
-        encoder, features = self.graph.encoders.for_node_type(node.type), self.graph.features(node.type)
+        encoder, labels = self.graph.encoders.for_node_type(node.type), self.graph.labels(node.type)
         reading = read_attributes(node.attributes) if self.config.uses("attributes") else None
-        texts = np.full(
-            len(nodes), replace(node, attributes=reading.kept).described if reading else node.described, object
-        )
+        kept = replace(node, attributes=reading.kept).described if reading else node.described
+        reads_kept = np.ones(len(nodes), dtype=bool)
         if reading and reading.colour_words:
-            texts[~np.all(np.isfinite(self.graph.colors[nodes]), axis=1)] = node.described
+            reads_kept = np.all(np.isfinite(self._table_colours(nodes)), axis=1)
         dist, same = np.empty(len(nodes)), np.zeros(len(nodes), dtype=bool)
-        for text in set(texts):
-            rows = texts == text
-            dist[rows] = 1.0 - features[rows] @ encoder.encode_one(text)
-            same[rows] = self.names.same_kind(text, node.type)[rows]
+        for text, rows in ((kept, reads_kept), (node.described, ~reads_kept)):
+            if rows.any():
+                dist[rows] = (1.0 - labels.features @ encoder.encode_one(text))[labels.of_node[rows]]
+                same[rows] = self.names.same_kind(text, node.type)[rows]
+        instance = self.graph.instance_features(node.type)
+        if instance is not None:
+            text = instance_text(node, reading)
+            feature_encoder = self.graph.encoders.for_instance_features()
+            dist[instance.rows] = instance_distances(instance, feature_encoder.encode_one(text))
+            same[instance.rows] = self.names.same_kind(text, node.type)[instance.rows]
         if not self.config.uses("scene_names"):
             return nodes, dist, dist
         dist[same] = 0.0
         return nodes, dist, self.names.relative(node.type, dist)
+
+    def _table_colours(self, peers: np.ndarray) -> np.ndarray:
+        """The colours the colour table scores: NaN for nodes whose instance feature reads their colour words.
+
+        Shapes: peers (M,) -> (M, 3) sRGB 0-255.
+        """
+        colours = self.graph.colors[peers].copy()
+        colours[self._read_by_feature[peers]] = np.nan
+        return colours
 
     def _attribute_terms(self, node: QueryNode, peers: np.ndarray) -> np.ndarray:
         """The attribute term of each peer, scene nodes matching the node's name (``attribute_distances``).
@@ -308,7 +326,8 @@ class Grounder:
         """
         if not node.attributes or not self.config.uses("attributes"):
             return np.zeros(len(peers))
-        return attribute_distances(read_attributes(node.attributes), self.graph.boxes[peers], self.graph.colors[peers])
+        reading = read_attributes(node.attributes)
+        return attribute_distances(reading, self.graph.boxes[peers], self._table_colours(peers))
 
     def _candidates(self, query: QueryGraph) -> tuple[np.ndarray, np.ndarray]:
         nodes, dist, score = self._name_distances(query.target)
@@ -319,7 +338,8 @@ class Grounder:
             )
         best = self.graph.nodes[nodes[int(dist.argmin())]]
         encoder = self.graph.encoders.for_node_type(query.target.type)
-        weak = weak_match(query.target.name, best.text, float(dist.min()), encoder, self.graph.features(best.type))
+        labels = self.graph.labels(best.type).features
+        weak = weak_match(query.target.name, best.text, float(dist.min()), encoder, labels)
         if weak:
             log.warning(
                 "no %s in scene %s matches %s well (closest: %s at distance %.2f; %s); the results are guesses",
@@ -616,7 +636,7 @@ def weak_match(name: str, label: str, distance: float, encoder: TextEncoder, fea
     that share one word sit near 0.5 whatever the other words say, so distance alone misses these.
 
     Shapes:
-        features: (N, D) unit rows of the scene nodes of the target's type.
+        features: (U, D) unit rows, the distinct labels of the scene nodes of the target's type.
     """
     if distance > WEAK_MATCH_DISTANCE:
         return "nothing in the scene resembles it"
@@ -641,6 +661,16 @@ def _unmatched_words(words: list[str], others: list[str], encoder: TextEncoder) 
         return list(words)
     close = (1.0 - encoder.encode(words) @ encoder.encode(others).T).min(axis=1) <= WORD_MATCH_DISTANCE  # (W,)
     return [w for w, ok in zip(words, close) if not ok]
+
+
+def _read_by_feature(graph: SceneGraph) -> np.ndarray:
+    """Which nodes have an instance feature that an instance encoder reads. Shapes: (N,) bool."""
+    read = np.zeros(len(graph), dtype=bool)
+    for type_name in graph.types:
+        instance = graph.instance_features(type_name)
+        if instance is not None:
+            read[graph.of_type(type_name)[instance.rows]] = True
+    return read
 
 
 def with_ties(results: list[GroundingResult], scores: np.ndarray) -> list[GroundingResult]:

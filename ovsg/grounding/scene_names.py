@@ -45,23 +45,27 @@ def kind_key(text: str) -> str:
 
 
 class SceneNames:
-    """The distinct labels and kinds of a scene's nodes, per type, for reading query names against them."""
+    """The distinct labels and kinds of a scene's nodes, per type, for reading query names against them.
+
+    Everything is kept per distinct label (``SceneGraph.labels``) and gathered per node, so a
+    100,000-object building costs a few dozen string comparisons per name, not 100,000.
+    """
 
     def __init__(self, graph: SceneGraph) -> None:
         self._graph = graph
         self._labels: dict[str, tuple[np.ndarray, np.ndarray, np.ndarray]] = {}
 
     def _labels_of(self, type_name: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Each node's label (lower case, single-spaced), its kind key and its label's group.
+        """The type's distinct labels (lower case, single-spaced), their kind keys, and each node's label.
 
-        Shapes: (N_t,) labels, (N_t,) keys, (N_t,) group index.
+        Shapes: (L,) labels, (L,) keys, (N_t,) index into the labels.
         """
         if type_name not in self._labels:
-            texts = [" ".join(self._graph.nodes[i].text.lower().split()) for i in self._graph.of_type(type_name)]
-            labels = np.array(texts, dtype=object)
-            keys = np.array([kind_key(t) for t in texts], dtype=object)
-            group = np.unique(labels, return_inverse=True)[1] if len(labels) else np.zeros(0, dtype=np.int64)
-            self._labels[type_name] = (labels, keys, group.astype(np.int64))
+            table = self._graph.labels(type_name)
+            texts = np.array([" ".join(t.lower().split()) for t in table.texts], dtype=object)
+            labels, of_text = np.unique(texts, return_inverse=True) if len(texts) else (texts, np.zeros(0, int))
+            keys = np.array([kind_key(t) for t in labels], dtype=object)
+            self._labels[type_name] = (labels, keys, of_text.astype(np.int64)[table.of_node])
         return self._labels[type_name]
 
     def same_kind(self, name: str, type_name: str) -> np.ndarray:
@@ -71,10 +75,10 @@ class SceneNames:
         (ScanNet labels a row of cabinets apart from one), so variants merge only when the scene has
         no label that is the name itself. Shapes: (N_t,) bool.
         """
-        labels, keys, _ = self._labels_of(type_name)
+        labels, keys, of_node = self._labels_of(type_name)
         name = " ".join(name.lower().split())
         exact = labels == name
-        return exact if exact.any() else keys == kind_key(name)
+        return (exact if exact.any() else keys == kind_key(name))[of_node]
 
     def relative(self, type_name: str, dist: np.ndarray) -> np.ndarray:
         """``-log p(label | name)`` per node from its name distance, a softmax over the scene's kinds.
@@ -84,7 +88,7 @@ class SceneNames:
         """
         if len(dist) == 0:
             return dist
-        _, _, group = self._labels_of(type_name)
-        best = np.full(int(group.max()) + 1, np.inf)
-        np.minimum.at(best, group, dist)
+        labels, _, of_node = self._labels_of(type_name)
+        best = np.full(len(labels), np.inf)
+        np.minimum.at(best, of_node, dist)
         return dist / NAME_TEMPERATURE + logsumexp(-best / NAME_TEMPERATURE)

@@ -99,6 +99,7 @@ def parse_scene(data: Any, source: str = "<scene>") -> SceneSpec:
 
     nodes: list[Node] = []
     seen: dict[str, str] = {}
+    first_feature: tuple[str, int] | None = None
     for section in ("objects", "agents", "regions", "nodes"):
         entries = data.get(section, [])
         if not isinstance(entries, list):
@@ -113,6 +114,7 @@ def parse_scene(data: Any, source: str = "<scene>") -> SceneSpec:
             if node.key in seen:
                 fail(where, f"duplicate id {node.id!r} (already used by {seen[node.key]})")
             seen[node.key] = where
+            first_feature = _check_feature_length(node, where, first_feature, fail)
             nodes.append(node)
     if not nodes:
         fail("top level", "the scene has no objects, agents, regions or nodes")
@@ -205,6 +207,19 @@ def _parse_box(box: Any, fail: Callable[[str], None]) -> np.ndarray:
     if problem:
         fail(problem)
     return arr
+
+
+def _check_feature_length(
+    node: Node, where: str, first: tuple[str, int] | None, fail: Callable[[str, str], None]
+) -> tuple[str, int] | None:
+    """Every instance feature of a scene comes from one model, so all have one length; the first one seen is kept."""
+    if node.feature is None:
+        return first
+    if first is not None and node.feature.size != first[1]:
+        fail(
+            where, f"feature has {node.feature.size} numbers but {first[0]}'s has {first[1]}; one model makes them all"
+        )
+    return first or (where, node.feature.size)
 
 
 def _parse_relation(entry: dict[str, Any], ids: dict[str, str], fail: Callable[[str], None]) -> Relation:

@@ -18,7 +18,7 @@ from typing import Any
 
 import numpy as np
 
-from ovsg.bench import sample_queries
+from ovsg.benchmarks.synthetic import sample_queries
 from ovsg.query.dsl import format_dsl
 from ovsg.scenes import ScanNetScenes
 from ovsg.serve.process import ServerProcess

@@ -10,6 +10,7 @@ import ipaddress
 import os
 import sys
 
+from ovsg.encoders.instance_options import add_instance_encoder_arguments, encoder_config
 from ovsg.serve.limits import ServerLimits
 
 #: Where the token comes from when ``--token`` is not given (an environment variable keeps it out of `ps`).
@@ -24,6 +25,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--data-root", default=None, help="folder holding scannet/ (for scannet:<id>)")
     p.add_argument("--query-seconds", type=float, default=ServerLimits.query_seconds, help="per-query time limit")
     p.add_argument("--upload-bytes", type=int, default=ServerLimits.upload_bytes, help="largest scene upload")
+    add_instance_encoder_arguments(p)
 
 
 def is_loopback(host: str) -> bool:
@@ -44,15 +46,17 @@ def run(args: argparse.Namespace) -> int:
         )
     if not 0 <= args.port <= 65535:
         raise ValueError(f"--port must be 0-65535, got {args.port}")
+    encoders = encoder_config(args)
     try:
         import uvicorn
     except ImportError:
         raise ValueError("ovsg serve needs the 'serve' extra: pip install 'ovsg[serve]'") from None
+    from ovsg.encoders.encoder_set import EncoderSet
     from ovsg.serve.app import create_app
     from ovsg.session import Session
     from ovsg.view.page import server_page
 
-    session = Session(data_root=args.data_root)
+    session = Session(encoders=EncoderSet.from_config(encoders), data_root=args.data_root)
     for source in args.scenes:
         session.load(source)
     session.warm()

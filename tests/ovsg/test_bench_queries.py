@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ovsg.bench import RELATION_PHRASES, sample_queries, synthetic_scene
+from ovsg.benchmarks.synthetic import RELATION_PHRASES, sample_queries, synthetic_scene
 from ovsg.spatial.rules import holds
 
 PHRASE_RELATION = {phrase: rel for rel, phrase in RELATION_PHRASES.items()}
