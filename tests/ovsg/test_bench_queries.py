@@ -32,3 +32,18 @@ def test_the_mix_holds_by_the_rules_and_covers_trees_negation_and_attributes():
             else:
                 assert pairs.any(), edge
     assert len(queries) == 60 and min(chains, negations, attributes) >= 3
+
+
+def test_a_building_stacks_its_rooms_on_storeys_and_its_queries_name_them():
+    spec = synthetic_scene(600, np.random.default_rng(0), floors=3)
+    storeys = [n for n in spec.nodes if n.type == "region" and n.key.startswith("floor")]
+    assert [s.text for s in storeys] == ["ground floor", "first floor", "second floor"]
+    objects = np.stack([n.box for n in spec.nodes if n.type == "object"])
+    floor_boxes = np.stack([s.box for s in storeys])
+    inside = holds(("in",), np.repeat(objects, 3, 0), np.tile(floor_boxes, (len(objects), 1))).reshape(-1, 3)
+    assert (inside.sum(axis=1) == 1).all() and inside.any(axis=0).all()  # each object on one storey, none empty
+    queries = sample_queries(spec, 40, np.random.default_rng(1))
+    placed = [e for q in queries for e in q.edges if e.subject.type == "region"]
+    assert len(placed) >= 5 and {e.object.name for e in placed} <= {s.text for s in storeys}
+    again = synthetic_scene(600, np.random.default_rng(0), floors=3)
+    assert [(n.key, n.text) for n in again.nodes] == [(n.key, n.text) for n in spec.nodes]  # the seed fixes it

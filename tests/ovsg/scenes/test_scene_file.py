@@ -377,6 +377,11 @@ ERRORS = {
     "3D front": (_set("objects", 1, front=[0.0, 1.0, 0.0]), "objects[1]", "front must be 2 numbers"),
     "all-zero feature": (_set("objects", 1, feature=[0.0, 0.0, 0.0]), "objects[1]", "feature is all zeros"),
     "empty feature": (_set("objects", 1, feature=[]), "objects[1]", "feature must be a non-empty list"),
+    "features of two lengths": (
+        _set("objects", 0, feature=[1.0, 2.0]),
+        "objects[1]",
+        "feature has 3 numbers but objects.0.'s has 2",
+    ),
     "negative point index": (_set("objects", 1, points=[1, -2]), "objects[1]", "non-negative integer point"),
     "float point index": (_set("objects", 1, points=[1.0]), "objects[1]", "non-negative integer point"),
 }
