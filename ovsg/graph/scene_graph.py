@@ -155,13 +155,9 @@ class SceneGraph:
         if len(self.index) != len(nodes):
             dup = [k for k, c in Counter(n.key for n in nodes).items() if c > 1]
             raise ValueError(f"scene {name!r}: duplicate node ids {dup}")
-        for node in nodes:
-            problem = box_problem(node.box)
-            if problem:
-                raise ValueError(f"scene {name!r}, node {node.id!r}: {problem}")
-            node_type(node.type)  # raises on an unregistered type
-
-        self.boxes = np.stack([n.box for n in nodes]).astype(np.float64)  # (N, 6)
+        self.boxes = _checked_boxes(nodes, name)  # (N, 6)
+        type_names = {t: node_type(t).name for t in {n.type for n in nodes}}  # raises on an unregistered type
+        node_types = np.array([type_names[n.type] for n in nodes], dtype=object)  # (N,)
         self.centers = centers(self.boxes)  # (N, 3)
         self.facing = np.full((len(nodes), 2), np.nan)  # (N, 2), NaN where unknown
         self.colors = np.full((len(nodes), 3), np.nan)  # (N, 3) sRGB 0-255, NaN where unknown
@@ -170,11 +166,8 @@ class SceneGraph:
                 self.facing[i] = n.facing
             if n.color is not None:
                 self.colors[i] = n.color
-        self.types = sorted({node_type(n.type).name for n in nodes})
-        self._of_type = {
-            t: np.array([i for i, n in enumerate(nodes) if node_type(n.type).name == t], dtype=np.int64)
-            for t in self.types
-        }
+        self.types = sorted(set(type_names.values()))
+        self._of_type = {t: np.flatnonzero(node_types == t) for t in self.types}
         self.type_code = np.empty(len(nodes), dtype=np.int64)  # (N,) position of the node's type in ``types``
         self.row_in_type = np.empty(len(nodes), dtype=np.int64)  # (N,) row of the node in ``features(type)``
         for code, t in enumerate(self.types):
@@ -281,6 +274,21 @@ class SceneGraph:
     def __repr__(self) -> str:
         counts = ", ".join(f"{len(self._of_type[t])} {t}" for t in self.types)
         return f"SceneGraph({self.name!r}: {counts}; {sum(len(t.texts) for t in self.relations.values())} relations)"
+
+
+def _checked_boxes(nodes: list[Node], scene: str) -> np.ndarray:
+    """Every node's box, stacked; the first unusable one (``box_problem``) is an error naming its node.
+
+    Checked as one array: a 100,000-object building is checked in milliseconds. Shapes: returns (N, 6).
+    """
+    wrong = [n for n in nodes if np.shape(n.box) != (6,)]
+    if not wrong:
+        boxes = np.stack([n.box for n in nodes]).astype(np.float64)
+        usable = np.all(np.isfinite(boxes), axis=1) & np.all(boxes[:, 3:] - boxes[:, :3] > 0, axis=1)
+        wrong = [nodes[i] for i in np.flatnonzero(~usable)[:1]]
+    if wrong:
+        raise ValueError(f"scene {scene!r}, node {wrong[0].id!r}: {box_problem(np.asarray(wrong[0].box))}")
+    return boxes
 
 
 def _group(values: np.ndarray) -> dict[int, np.ndarray]:

@@ -13,9 +13,10 @@ against a drifting baseline; only the order among peers matters here. Words the
 tables do not know stay in the name text, as before.
 
 An object without a colour gets no colour term and reads its colour words with its
-name (``AttributeReading.colour_words``). An instance feature aligned with a
-vision-language model could score the colour instead (the text encoder on
-"brown box" against the object's feature); this table is what works without one.
+name (``AttributeReading.colour_words``). An object with a CLIP-aligned instance feature
+that an instance encoder reads gets no colour term either: CLIP reads "brown box"
+against its feature (``instance_features.py``), which sees the object's colour better
+than a mean of point colours does; this table is what works without one.
 """
 
 from __future__ import annotations
