@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ovsg.benchmarks.synthetic import sample_queries, synthetic_scene
+from ovsg.benchmarks.synthetic import FLOOR_NAMES, sample_queries, synthetic_scene
 from ovsg.encoders.encoder_set import EncoderSet
 from ovsg.grounding.config import GroundingConfig
 from ovsg.grounding.engine import Grounder
@@ -76,6 +76,8 @@ def run_benchmark(
         raise ValueError(f"scene sizes must be positive integers, got {sizes}")
     if building < 0:
         raise ValueError(f"--building is a number of objects (0: no building row), got {building}")
+    if building and not 1 <= floors <= len(FLOOR_NAMES):  # checked before the other rows take minutes
+        raise ValueError(f"--floors must be 1 to {len(FLOOR_NAMES)}, got {floors}")
     config = GroundingConfig(method=method)
     t0 = time.perf_counter()
     encoders = EncoderSet.from_config()

@@ -60,6 +60,10 @@ ROWS = [
         {"OVSG_GNN_CHECKPOINT": "x.safetensors"},
     ),
     Row("`ovsg ground nowhere.json 'the cup'`", ["ground", "nowhere.json", "the cup"]),
+    Row(
+        "`ovsg ground demo 'the cup' --encoder clip --clip-checkpoint ViT-B-32.pt`: no such file",
+        ["ground", "demo", "the cup", "--encoder", "clip", "--clip-checkpoint", "ViT-B-32.pt"],
+    ),
     Row("`ovsg ground demo 'target @ cup; cup -- on'`", ["ground", "demo", "target @ cup; cup -- on"]),
     Row("`ovsg ground demo 'asdf qwer'`", ["ground", "demo", "asdf qwer"]),
     Row(
