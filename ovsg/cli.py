@@ -24,6 +24,7 @@ from ovsg.grounding.config import (
 from ovsg.grounding.documents import ground_document, parse_document
 from ovsg.parsing import PARSERS, SceneVocabulary, parse_query, parse_query_with_report
 from ovsg.quoting import excerpt
+from ovsg.scenes import SCENE_HELP
 
 log = logging.getLogger("ovsg")
 #: ``ovsg eval NAME``: each module has ``add_arguments(parser)`` and ``run(args) -> int`` and imports lazily.
@@ -36,11 +37,15 @@ EVAL_COMMANDS: dict[str, str] = {
     "ablations": "ovsg.evaluation.ablations",
 }
 #: Other commands that live in their own modules, built the same way (``add_arguments``, ``run``).
-COMMANDS: dict[str, str] = {"serve": "ovsg.serve.command", "view": "ovsg.view.command"}
+COMMANDS: dict[str, str] = {
+    "serve": "ovsg.serve.command",
+    "view": "ovsg.view.command",
+    "convert": "ovsg.scenes.formats.command",
+}
 
 
 def _add_scene_args(p: argparse.ArgumentParser) -> None:
-    p.add_argument("scene", metavar="SCENE", help="scene JSON file, scannet:<scene_id>, or 'demo'")
+    p.add_argument("scene", metavar="SCENE", help=SCENE_HELP)
     p.add_argument(
         "--data-root", default=None, help="folder holding scannet/ (default: $OVSG_DATA_ROOT or ../shared/data)"
     )

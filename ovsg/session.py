@@ -22,7 +22,7 @@ from ovsg.grounding.documents import ground_document, parse_document
 from ovsg.grounding.engine import Grounder, GroundingResult
 from ovsg.parsing import ParsedQuery, SceneVocabulary, parse_query_with_report
 from ovsg.query.graph import QueryGraph
-from ovsg.scenes import SceneSpec, load_scene_spec
+from ovsg.scenes import SceneSpec, load_scene_spec, source_name
 from ovsg.spatial.frames import FrameName
 from ovsg.spatial.scorer import SpatialScorer
 
@@ -113,7 +113,7 @@ class Session:
         stem)."""
         spec = load_scene_spec(source, data_root=self.data_root)
         if name is None:
-            name = Path(source).stem if source.endswith(".json") else source
+            name = source_name(source)
         return self.add(scene_name(name), spec, source)
 
     def add(self, name: str, spec: SceneSpec, source: str) -> LoadedScene:

@@ -10,6 +10,7 @@ import ipaddress
 import os
 import sys
 
+from ovsg.scenes import SCENE_HELP
 from ovsg.serve.limits import ServerLimits
 
 #: Where the token comes from when ``--token`` is not given (an environment variable keeps it out of `ps`).
@@ -17,7 +18,7 @@ TOKEN_VARIABLE = "OVSG_TOKEN"
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("scenes", nargs="*", metavar="SCENE", help="scenes to load: scene JSON files, scannet:<id>, demo")
+    p.add_argument("scenes", nargs="*", metavar="SCENE", help=f"scenes to load, each a {SCENE_HELP}")
     p.add_argument("--host", default="127.0.0.1", help="address to bind (default: localhost only)")
     p.add_argument("--port", type=int, default=8000)
     p.add_argument("--token", default=None, help=f"bearer token clients must send (default: ${TOKEN_VARIABLE})")

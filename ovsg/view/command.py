@@ -12,10 +12,11 @@ from pathlib import Path
 
 from ovsg.grounding.config import GroundingConfig, add_method_argument, add_spatial_scorer_argument
 from ovsg.parsing import PARSERS
+from ovsg.scenes import SCENE_HELP
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("scene", metavar="SCENE", help="scene JSON file, scannet:<scene_id>, or 'demo'")
+    p.add_argument("scene", metavar="SCENE", help=SCENE_HELP)
     p.add_argument("query", metavar="QUERY", help="the query, English or DSL (as for ovsg ground)")
     p.add_argument("-o", "--output", default="view.html", help="the page to write (default: view.html)")
     p.add_argument("--png", default=None, metavar="FILE", help="also write a static top view as PNG")
