@@ -116,7 +116,6 @@ def parse_scene(data: Any, source: str = "<scene>") -> SceneSpec:
             nodes.append(node)
     if not nodes:
         fail("top level", "the scene has no objects, agents, regions or nodes")
-    _check_feature_widths(nodes, seen, fail)
 
     relations = []
     entries = data.get("relations", [])
@@ -185,18 +184,6 @@ def _parse_node(section: str, entry: dict[str, Any], fail: Callable[[str], None]
             fail(f"'color' values must lie in 0-255 (sRGB), got {entry['color']!r}")
     text = text.strip()
     return Node(node_id, type_name, text, box, facing=facing, feature=feature, points=points, color=color)
-
-
-def _check_feature_widths(nodes: list[Node], where: dict[str, str], fail: Callable[[str, str], None]) -> None:
-    """Objects' features are rows of one matrix (one encoder's space), so they all have one length."""
-    featured = [n for n in nodes if n.type == "object" and n.feature is not None]
-    for node in featured:
-        if node.feature.size != featured[0].feature.size:
-            fail(
-                where[node.key],
-                f"feature has {node.feature.size} numbers but {where[featured[0].key]}'s has "
-                f"{featured[0].feature.size}; every object feature in a scene has one length",
-            )
 
 
 def _parse_box(box: Any, fail: Callable[[str], None]) -> np.ndarray:
