@@ -11,7 +11,7 @@ $(VENV)/.installed: pyproject.toml constraints.txt
 	test -x $(PY) || python3 -m venv $(VENV)
 	$(PIP) install -q --upgrade pip
 	$(PIP) install -q -c constraints.txt torch==2.14.1 torchvision==0.29.1
-	$(PIP) install -q -c constraints.txt -e '.[train,dev,serve,view]'
+	$(PIP) install -q -c constraints.txt -e '.[train,dev,serve,view,inputs]'
 	touch $@
 
 install: $(VENV)/.installed

@@ -9,16 +9,20 @@ its markers; ``tests/test_bad_inputs.py`` fails when the README's table is not w
 from __future__ import annotations
 
 import contextlib
+import gzip
 import io
 import json
 import logging
 import os
+import pickle
 import shutil
 import sys
 import tempfile
 from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
+
+import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
 README = ROOT / "README.md"
@@ -80,7 +84,41 @@ ROWS = [
     Row(
         "`ovsg ground demo 'die Tasse neben dem Sofa'`", ["ground", "demo", "die Tasse neben dem Sofa", "--top-k", "1"]
     ),
+    Row(
+        "`ovsg convert boxes.npy --format scanrefer-boxes -o s.json`: a (2, 7) array",
+        ["convert", "boxes.npy", "--format", "scanrefer-boxes", "-o", "s.json"],
+    ),
+    Row(
+        "`ovsg show scanrefer-boxes:nan_aligned_bbox.npy`: a NaN centre",
+        ["show", "scanrefer-boxes:nan_aligned_bbox.npy"],
+    ),
+    Row(
+        "`ovsg convert map.pkl.gz --format conceptgraphs -o s.json`: an object without `pcd_np`",
+        ["convert", "map.pkl.gz", "--format", "conceptgraphs", "-o", "s.json"],
+    ),
+    Row("`ovsg show conceptgraphs:empty.pkl.gz`: an object with no points", ["show", "conceptgraphs:empty.pkl.gz"]),
+    Row(
+        "`ovsg ground conceptgraphs:evil.pkl.gz 'the cup'`: a pickle that would run `os.system`",
+        ["ground", "conceptgraphs:evil.pkl.gz", "the cup"],
+    ),
+    Row("`ovsg show conceptgraph:map.pkl.gz`: a mistyped format", ["show", "conceptgraph:map.pkl.gz"]),
+    Row(
+        "`ovsg convert map.pkl.gz --format nope -o s.json`",
+        ["convert", "map.pkl.gz", "--format", "nope", "-o", "s.json"],
+    ),
 ]
+
+
+class _RunsACommand:
+    """Pickled, it names ``os.system``: what a malicious map would do on ``pickle.load``."""
+
+    def __reduce__(self):
+        return os.system, ("echo pwned > pwned.txt",)
+
+
+def _gzip_pickle(path: Path, value: object) -> None:
+    with gzip.open(path, "wb") as f:
+        pickle.dump(value, f)
 
 
 def _make_inputs(folder: Path) -> None:
@@ -99,6 +137,11 @@ def _make_inputs(folder: Path) -> None:
     (folder / "u.csv").write_text("scan_id,target_id,utterance\nscene0000_00,1,the chair near the door\n")
     shutil.copy(ROOT / "checkpoints" / "gnn" / "gnn_base.json", folder / "x.json")
     (folder / "x.safetensors").write_bytes(bytes(range(256)) * 20)
+    np.save(folder / "boxes.npy", np.ones((2, 7)))
+    np.save(folder / "nan_aligned_bbox.npy", np.array([[np.nan, 0, 0, 1, 1, 1, 5, 0]]))
+    _gzip_pickle(folder / "map.pkl.gz", {"objects": [{"class_name": "mug", "clip_ft": np.ones(4, np.float32)}]})
+    _gzip_pickle(folder / "empty.pkl.gz", {"objects": [{"class_name": "mug", "pcd_np": np.zeros((0, 3))}]})
+    _gzip_pickle(folder / "evil.pkl.gz", {"objects": [_RunsACommand()]})
 
 
 @contextlib.contextmanager

@@ -3,12 +3,14 @@
 ``pickle.load`` calls whatever global a file names (``os.system`` as easily as ``numpy.ndarray``),
 so a downloaded map could run anything. ``load_pickle`` resolves only the numpy and builtin globals
 that arrays, numpy scalars and dicts of them need; a networkx graph (how OVIR-3D saves its
-instances) becomes an inert ``PickledObject`` holding its state, so networkx itself never runs.
+instances) becomes an inert ``PickledObject`` holding its state, so networkx itself never runs, and
+so do the Hydra config and torch tensors some ConceptGraphs maps carry beside their arrays.
 Any other global is refused with one line naming the file and the global.
 """
 
 from __future__ import annotations
 
+import _compat_pickle
 import codecs
 import collections
 import gzip
@@ -55,17 +57,18 @@ for _root in ("numpy.core", "numpy._core"):
     _ALLOWED[(f"{_root}.multiarray", "scalar")] = multiarray.scalar
     _ALLOWED[(f"{_root}.numeric", "_frombuffer")] = numeric._frombuffer
 
-#: networkx classes a pickled graph names; each becomes a ``PickledObject`` (networkx is never imported).
-_GRAPH_CLASSES = {
-    ("networkx.classes.digraph", "DiGraph"),
-    ("networkx.classes.graph", "Graph"),
-    ("networkx.classes.reportviews", "NodeView"),
-    ("networkx.classes.coreviews", "AdjacencyView"),
-}
+#: Globals kept as inert ``PickledObject`` data, never imported or run: a networkx graph (OVIR-3D's instances),
+#: the Hydra config ConceptGraphs' older pipeline pickles beside its map (omegaconf nodes typed ``typing.Any``)
+#: and a torch tensor some ConceptGraphs versions leave in ``text_ft`` (its bytes are not read).
+_INERT_MODULES = ("networkx.classes.", "omegaconf.")
+_INERT = {("typing", "Any"), ("torch._utils", "_rebuild_tensor_v2"), ("torch.storage", "_load_from_bytes")}
+#: Builtin types an omegaconf config names as its keys' and values' types (calling them runs nothing).
+_ALLOWED.update({("builtins", t.__name__): t for t in (dict, list, tuple, int, float, str, bool)})
+_ALLOWED[("collections", "defaultdict")] = collections.defaultdict
 
 
 class PickledObject:
-    """The state a pickle gave an object of a class ovsg does not run (a networkx graph): data only."""
+    """What a pickle gave an object of a class ovsg does not run (a networkx graph, a Hydra config): data only."""
 
     def __init__(self, *args: Any) -> None:
         self.args = args
@@ -81,9 +84,12 @@ class _RestrictedUnpickler(pickle.Unpickler):
         self._source, self._what = source, what
 
     def find_class(self, module: str, name: str) -> Any:
+        # protocols 0-2 spell Python 2's names (__builtin__.set): read them as pickle itself does
+        module, name = _compat_pickle.NAME_MAPPING.get((module, name), (module, name))
+        module = _compat_pickle.IMPORT_MAPPING.get(module, module)
         if (module, name) in _ALLOWED:
             return _ALLOWED[(module, name)]
-        if (module, name) in _GRAPH_CLASSES:
+        if (module, name) in _INERT or module.startswith(_INERT_MODULES):
             return PickledObject
         raise SceneFileError(
             f"{self._source}: refused to unpickle the global {module}.{name}: {self._what} holds only numpy "

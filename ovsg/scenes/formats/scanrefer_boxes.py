@@ -59,6 +59,10 @@ def _load_rows(path: Path) -> np.ndarray:
         )
     if len(rows) == 0:
         raise SceneFileError(f"{path}: holds no boxes")
+    broken = np.flatnonzero(~np.isfinite(rows.astype(np.float64)).all(axis=1))
+    if broken.size:
+        more = f" (and {broken.size - 1} more rows)" if broken.size > 1 else ""
+        raise SceneFileError(f"{path}: row {broken[0]} has a NaN or infinite value{more}")
     return rows.astype(np.float64)
 
 
