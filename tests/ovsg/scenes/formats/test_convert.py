@@ -85,3 +85,13 @@ def test_nothing_is_written_when_the_input_does_not_load(tmp_path: Path, capsys)
     assert main(["convert", str(source), "--format", "conceptgraphs", "-o", str(out)]) == 2
     assert "not a readable gzip file of a ConceptGraphs map" in capsys.readouterr().err
     assert not out.exists()
+
+
+def test_a_session_names_a_tools_scene_after_its_file(tmp_path: Path, encoders) -> None:
+    """``ovsg serve FORMAT:PATH`` and batch mode load through the session, which needs a name without slashes."""
+    from ovsg.session import Session
+
+    write_label_table(tmp_path / LABELS_FILE)
+    source = _input("scanrefer-boxes", tmp_path)
+    scene = Session(encoders=encoders, data_root=tmp_path).load(f"scanrefer-boxes:{source}")
+    assert scene.name == "scene0999_00_aligned_bbox" and [n.id for n in scene.spec.nodes] == [0, 3]
