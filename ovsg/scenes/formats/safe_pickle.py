@@ -11,7 +11,6 @@ Any other global is refused with one line naming the file and the global.
 from __future__ import annotations
 
 import _compat_pickle
-import codecs
 import collections
 import gzip
 import io
@@ -29,13 +28,30 @@ from ovsg.scenes.scene_file import SceneFileError
 MAX_PICKLE_BYTES = 2 * 2**30
 _GZIP_MAGIC = b"\x1f\x8b"
 
+#: What ``numpy.ndarray`` resolves to: a marker the array reconstructor takes, not a class a pickle can call.
+_NDARRAY = object()
+
+
+def _reconstruct(subtype: Any, shape: Any, dtype: Any) -> np.ndarray:
+    """numpy's array reconstructor, for the empty ndarray every array pickle starts from (its data come after)."""
+    if subtype is not _NDARRAY or tuple(shape) != (0,):
+        raise pickle.UnpicklingError(f"an array is rebuilt from an empty ndarray, not {subtype!r} of shape {shape!r}")
+    return multiarray._reconstruct(np.ndarray, shape, dtype)
+
+
+def _latin1(text: str, encoding: str) -> bytes:
+    """``codecs.encode`` as protocol 2 uses it: array bytes written as latin-1 text (no other codec is looked up)."""
+    if encoding != "latin1":
+        raise pickle.UnpicklingError(f"bytes are encoded as latin1 in a pickle, not {encoding!r}")
+    return text.encode("latin1")
+
+
 _ALLOWED: dict[tuple[str, str], Any] = {
-    ("numpy", "ndarray"): np.ndarray,
+    ("numpy", "ndarray"): _NDARRAY,
     ("numpy", "dtype"): np.dtype,
-    ("_codecs", "encode"): codecs.encode,  # protocol 2 writes array bytes as latin-1 text
+    ("_codecs", "encode"): _latin1,
     ("builtins", "set"): set,
     ("builtins", "frozenset"): frozenset,
-    ("builtins", "bytearray"): bytearray,
     ("builtins", "complex"): complex,
     ("collections", "OrderedDict"): collections.OrderedDict,
     ("uuid", "UUID"): uuid.UUID,  # ConceptGraphs gives each object a uuid4
@@ -43,15 +59,6 @@ _ALLOWED: dict[tuple[str, str], Any] = {
 }
 # What arrays and numpy scalars pickle as, under numpy 1.x's module names (numpy.core) and 2.x's (numpy._core);
 # _frombuffer is protocol 5's (Python 3.14's default protocol).
-
-
-def _reconstruct(subtype: Any, shape: Any, dtype: Any) -> np.ndarray:
-    """numpy's array reconstructor, for the empty ndarray every array pickle starts from (its data come after)."""
-    if subtype is not np.ndarray or tuple(shape) != (0,):
-        raise pickle.UnpicklingError(f"an array is rebuilt from an empty ndarray, not {subtype!r} of shape {shape!r}")
-    return multiarray._reconstruct(subtype, shape, dtype)
-
-
 for _root in ("numpy.core", "numpy._core"):
     _ALLOWED[(f"{_root}.multiarray", "_reconstruct")] = _reconstruct
     _ALLOWED[(f"{_root}.multiarray", "scalar")] = multiarray.scalar
