@@ -10,6 +10,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from ovsg.cli import main
 from ovsg.scenes.formats import load_format
 from ovsg.scenes.formats.scanrefer_boxes import LABELS_FILE
 from ovsg.scenes.scannet import OBJECTS_FILE, default_data_root
@@ -63,8 +64,8 @@ def _ground_truth(scene_ids: set[str]) -> dict[str, dict[int, dict]]:
 
 
 @needs_data
-def test_the_real_scanrefer_files_agree_with_scannet_ground_truth() -> None:
-    """Every box of the shared samples is a ScanNet instance: same id, same box, its raw label's nyu40 class."""
+def test_the_real_scanrefer_files_agree_with_scannet_ground_truth(capsys) -> None:
+    """Each box of the shared samples is a ScanNet instance (id, box, its raw label's nyu40 class); ground works."""
     files = sorted(BOXES.glob("*_aligned_bbox.npy"))
     assert files
     with (DATA / LABELS_FILE).open(encoding="utf-8", newline="") as f:
@@ -77,3 +78,6 @@ def test_the_real_scanrefer_files_agree_with_scannet_ground_truth() -> None:
             gt = truth[spec.name][node.id]
             assert node.text == nyu40[gt["label"]]
             np.testing.assert_allclose(node.box, gt["min"] + gt["max"], atol=1e-4)
+        label = spec.nodes[0].text
+        assert main(["ground", f"scanrefer-boxes:{path}", f"the {label}", "--json", "--top-k", "1"]) == 0
+        assert json.loads(capsys.readouterr().out)["results"][0]["label"] == label
