@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import numpy as np
 import pytest
 
+from ovsg.cli import main
 from ovsg.scenes.formats import load_format
 from ovsg.scenes.scene_file import SceneFileError
 from tests.ovsg.scenes.formats.samples import conceptgraphs_object, sample_objects, write_conceptgraphs_map
@@ -76,3 +78,22 @@ def test_the_older_pipelines_map_with_its_hydra_config_and_tensors_reads(tmp_pat
     path, objects = _map(tmp_path, edit, cfg=cfg, bg_objects=None)
     spec = load_format("conceptgraphs", path)
     assert [n.text for n in spec.nodes] == [o.label for o in objects]
+
+
+def test_a_maps_clip_features_name_what_its_labels_do_not(tmp_path: Path, capsys, encoders, tiny_clip) -> None:
+    """``clip_ft`` reaches the grounding: two objects ConceptGraphs called 'thing', one whose feature is a guitar's."""
+    import open_clip
+    import torch
+
+    with torch.no_grad():
+        tokens = open_clip.get_tokenizer(tiny_clip.name)(["guitar", "thing"])
+        guitar, thing = tiny_clip.model.encode_text(tokens, normalize=True).numpy()
+
+    def edit(entries):
+        for entry, feature in zip(entries, (thing, guitar, thing)):
+            entry.update(class_name="thing", clip_ft=feature, text_ft=feature)
+
+    path, _ = _map(tmp_path, edit)
+    argv = ["ground", f"conceptgraphs:{path}", "target @ guitar", "--spatial-scorer", "rules", "--json"]
+    assert main([*argv, *tiny_clip.flags()]) == 0
+    assert json.loads(capsys.readouterr().out)["results"][0]["id"] == 1
