@@ -79,5 +79,5 @@ def load_scene(
     encoders: EncoderSet | None = None,
     data_root: str | Path | None = None,
 ) -> SceneGraph:
-    """Load and encode a scene: a scene JSON file, ``scannet:<scene_id>`` or ``demo``."""
+    """Load and encode a scene: a scene JSON file, ``scannet:<scene_id>``, ``FORMAT:PATH`` or ``demo``."""
     return load_scene_spec(source, data_root).build(encoders or EncoderSet.from_config())
