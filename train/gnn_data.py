@@ -264,7 +264,7 @@ class GNNDataModule(L.LightningDataModule):
 
     def train_dataloader(self) -> DataLoader:
         assert self._train is not None
-        g = torch.Generator().manual_seed(self.seed)  # the order, and (as shuffle=True drew it) the loader's base seed
+        g = torch.Generator().manual_seed(self.seed)  # the order and the loader's base seed, as shuffle=True drew them
         order = RandomSampler(self._train, generator=g)
         batches = ShardedBatchSampler(order, self.batch_size, drop_last=False, **process_share(self.trainer))
         return DataLoader(self._train, batch_sampler=batches, collate_fn=collate, generator=g)
