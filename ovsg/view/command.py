@@ -10,6 +10,7 @@ import argparse
 import sys
 from pathlib import Path
 
+from ovsg.encoders.instance_options import add_instance_encoder_arguments, encoder_config
 from ovsg.grounding.config import GroundingConfig, add_method_argument, add_spatial_scorer_argument
 from ovsg.parsing import PARSERS
 from ovsg.scenes import SCENE_HELP
@@ -30,13 +31,16 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--data-root", default=None, help="folder holding scannet/ (for scannet:<id>)")
     add_method_argument(p)
     add_spatial_scorer_argument(p)
+    add_instance_encoder_arguments(p)
 
 
 def run(args: argparse.Namespace) -> int:
+    from ovsg.encoders.encoder_set import EncoderSet
     from ovsg.session import GroundOptions, Session
 
     options = GroundOptions.from_args(args)
     options.config()  # a bad flag fails before anything loads
+    encoders = encoder_config(args)
     if not 1 <= args.selected <= args.top_k:
         raise ValueError(f"--selected must be a rank from 1 to --top-k ({args.top_k}), got {args.selected}")
     try:
@@ -46,7 +50,7 @@ def run(args: argparse.Namespace) -> int:
         raise ValueError(
             f"ovsg view needs the 'view' extra ({err.name} is missing): pip install 'ovsg[view]'"
         ) from None
-    session = Session(data_root=args.data_root)
+    session = Session(encoders=EncoderSet.from_config(encoders), data_root=args.data_root)
     scene = session.load(args.scene, name="view")
     document = session.ground(scene.name, args.query, options)
     figure = answer_figure(scene.spec, document, args.selected - 1)

@@ -135,6 +135,12 @@ def test_clip_flags_fail_before_anything_loads(capsys, flags: list[str], message
     assert message in capsys.readouterr().err
 
 
+@pytest.mark.parametrize("command", [["view", "demo", "target @ cup"], ["serve"]])
+def test_view_and_serve_take_the_clip_flags(capsys, command: list[str]) -> None:
+    assert main([*command, "--encoder", "clip"]) == 2
+    assert "--encoder clip needs --clip-checkpoint" in capsys.readouterr().err
+
+
 def test_a_text_only_encoder_cannot_read_features() -> None:
     with pytest.raises(ValueError, match="text-only encoder"):
         EncoderConfig(feature="minilm")
