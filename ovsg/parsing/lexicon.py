@@ -175,6 +175,8 @@ NUMBER_WORDS: dict[str, int] = _TABLES.take("number_words", dict[str, int])
 # ----------------------------------------------------------------------------- fillers
 #: Command and question openings, dropped before the target ("can you find", "I'm looking for").
 LEADING_FILLERS = _patterns(_TABLES.take("leading_fillers", list[str]))
+#: Phrases that say the next noun phrase is the target, wherever they stand ("..., choose the window").
+SELECTION_CUES = _patterns(_TABLES.take("selection_cues", list[str]))
 #: Words that carry nothing anywhere in a query ("please", "thanks").
 POLITE = _word_set("polite")
 #: Relative pronouns, copulas and placement verbs between a noun and its relation.
@@ -218,6 +220,8 @@ UNARY_DIRECTIONS: dict[str, str] = _TABLES.take("unary_directions", dict[str, st
 ITS_DIRECTIONS: dict[str, str] = _TABLES.take("its_directions", dict[str, str])
 #: Parts of an entity ("with four legs", "a black screen"): not entities of the scene, left out of the graph.
 ENTITY_PARTS = _word_set("entity_parts")
+#: Nouns that name what a thing is like ("has a dark brown color"): their attributes are the thing's.
+QUALITY_NOUNS = _word_set("quality_nouns")
 #: What "facing" may name that is an orientation, not an entity ("facing the right", "facing forward").
 FACING_DIRECTIONS = _word_set("facing_directions")
 #: Words that name no kind ("the object is a blue pillow"): the noun phrase after a copula names it.

@@ -134,6 +134,7 @@ class _Mention:
     owner: QueryNode | None = None  # "Zoro's": an agent, or a region ("the kitchen's sink")
     owner_verb: str = "own"  # "Zoro's favourite": like
     rank: int = 1  # "the second chair from the left": the superlative's rank
+    places: tuple[str, ...] = ()  # "the back right monitor": more unary superlatives (backmost)
 
 
 @PARSERS.register("offline")
@@ -168,7 +169,7 @@ def read_query(text: str, vocabulary: SceneVocabulary | None = None) -> ParsedQu
     if not re.search(r"[A-Za-z]", clean):
         raise ValueError(f"the query {excerpt(text)} has no words; say what to find, e.g. 'the cup on the table'")
     vocabulary = vocabulary or SceneVocabulary()
-    tokens = _spelled(_tokens(clean), vocabulary)
+    tokens = _selection_first(_spelled(_tokens(clean), vocabulary))
     _check_known_words(text, tokens, vocabulary)
     return _Reader(text, tokens, vocabulary).read()
 
@@ -219,6 +220,39 @@ def _spelled(tokens: list[_Tok], vocabulary: SceneVocabulary) -> list[_Tok]:
     return out
 
 
+def _selection_first(tokens: list[_Tok]) -> list[_Tok]:
+    """The clause that picks the target read first: "If you enter through the double doors, choose
+    the window on the right" reads as "choose the window on the right. If you enter through ...".
+
+    People set the scene before they say what to pick; a selection phrase ("choose", "you want",
+    "you are looking for") after a comma or a sentence end, before a noun phrase, starts the
+    description, and what came before it is read after it, as later sentences are.
+    """
+    words = [t.word for t in tokens]
+    opening = 1 if words and words[0] in lx.VIEW_OPENERS else 0
+    while opening < len(words) and words[opening] in lx.VIEWER_WORDS:
+        opening += 1
+    viewer = opening < len(words) and words[opening] in lx.FACE_VERBS | lx.STAND_VERBS
+    if any(lx.match_pattern(p, words, 0) is not None for p in lx.SELECTION_CUES):
+        return tokens  # "choose the box ..., choose the one in the corner": the first pick is the target
+    first_end = next((k for k, w in enumerate(words) if w in _SENTENCE_END), len(words))
+    for start in range(1, len(tokens)):
+        if words[start - 1] not in _SENTENCE_END | {","} or (viewer and start <= first_end):
+            continue  # "facing the bed, choose ...": a viewer clause, which the reader reads where it stands
+        end = next((m for p in lx.SELECTION_CUES if (m := lx.match_pattern(p, words, start)) is not None), None)
+        if end is None or end >= len(tokens):
+            continue
+        after = tokens[end]
+        named = after.tag in {"DT", "PRP$", "JJ", "CD"} or after.tag in _NOUN_TAGS
+        if after.word in lx.PRONOUNS or not named or "one" in words[end : end + 3]:
+            continue  # "..., pick the one on the right": "one" needs what came before
+        stop = next((k for k in range(end, len(tokens)) if words[k] in _SENTENCE_END), len(tokens))
+        full_stop = replace(tokens[start - 1], word=".", text=".", tag=".")
+        before = tokens[: start - 1] if words[start - 1] == "," else tokens[:start]
+        return [*tokens[start:stop], full_stop, *before, full_stop, *tokens[stop + 1 :]]
+    return tokens
+
+
 def _check_known_words(text: str, tokens: list[_Tok], vocabulary: SceneVocabulary) -> None:
     """A query must hold at least one English word (or scene name): "asdf qwer" is not a query."""
     _, words = _dictionary()
@@ -252,6 +286,7 @@ class _Reader:
         self.scene_words = frozenset(
             w for n in vocabulary.agents | vocabulary.regions | vocabulary.objects for w in n.split()
         )
+        self.object_words = frozenset(w for n in vocabulary.objects for w in n.split())
         self.i = 0
         self.top: QueryNode | None = None  # what the sentence being read is about
         self.target: QueryNode | None = None
@@ -368,6 +403,8 @@ class _Reader:
             self.later = True
             # "When standing in the room looking at the shoes, they are ...": the target follows
             viewed = self.viewpoint is None and self._viewer_clause_at(self.i) and self._viewpoint()
+            if self._renamed_target():
+                return self._sentence_end()
             about_target = viewed or self._at_pronoun()
             inverted = self._inverted()  # "To the left of the dresser is a tree."
             if not inverted:
@@ -394,10 +431,47 @@ class _Reader:
                     self.i = save
             if about_target:
                 self._modifiers(self.target)
+        self._sentence_end()
+
+    def _sentence_end(self) -> None:
         while self.i < len(self.toks) and self.words[self.i] not in _SENTENCE_END:
             self.ignored.append(self.toks[self.i])
             self.i += 1
         self.i += 1  # the sentence end
+
+    def _renamed_target(self) -> bool:
+        """ "There is a bookshelf between two doors. It is the door on the left.": the target is named now.
+
+        A later sentence "it is / it's the X" that names another kind of thing than the target
+        says what the speaker meant; what was read before stays as context of the sentence's
+        relations ("Face the desk. It's the monitor on the right of that desk"). "It is a X" does
+        not (ScanRefer: "this is a counter. it is a small hall ...").
+        """
+        i = self.i
+        if self._at_word(i, "its"):
+            i += 1
+        elif self._at_word(i, "it", "this", "that") and self._at_word(i + 1, "is", "'s", "was"):
+            i += 2
+        else:
+            return False
+        if not self._at_word(i, "the"):
+            return False
+        save, self.i = self.i, i
+        mention = self._noun_phrase()
+        assert self.target is not None
+        if (
+            mention is None
+            or mention.node.type != "object"
+            or mention.node.name in lx.GENERIC_NOUNS | lx.PART_WORDS
+            or mention.node.name.split()[-1] in self.target.name.split()
+            or self._names_target(mention.node, merge=True)
+        ):
+            self.i = save
+            return False
+        self.target = mention.node
+        self._after_noun_phrase(mention)
+        self._modifiers(mention.node)
+        return True
 
     def _named_after_copula(self) -> _Mention | None:
         """The noun phrase after "is a" / "is the", which names what a generic noun stood for."""
@@ -433,13 +507,12 @@ class _Reader:
         entry, end = found
         save, self.i = self.i, end
         anchor: QueryNode | None = self.target
+        mention = None
         if self._at_pronoun():
             self.i += 1
         else:
             mention = self._noun_phrase()
             anchor = None if mention is None else self._resolve(mention.node)
-            if mention is not None:
-                self._after_noun_phrase(mention)
         if anchor is None or not self._at_word(self.i, "is", "are", "sits", "stands", "sit", "stand", "lies"):
             self.i = save
             return False
@@ -448,6 +521,8 @@ class _Reader:
         if subject is None:
             self.i = save
             return False
+        if mention is not None:
+            self._after_noun_phrase(mention)  # only now: "on the leftmost side." states nothing of a side
         self._after_noun_phrase(subject)
         self._add(subject.node, entry.phrase or lx.clean_spatial(self.words[save:end]), anchor)
         self._modifiers(subject.node)
@@ -518,14 +593,16 @@ class _Reader:
         """Run a viewer clause on to its comma when what is left before it names nothing new.
 
         "facing the couch from the side you sit on it, choose ..." ends at the comma; "when facing
-        the bed choose the lamp on the left, ..." does not (the lamp starts the description).
+        the bed choose the lamp on the left, ..." does not (the lamp starts the description). A
+        selection phrase after the comma ("..., you will find the shelf") ends it whatever it names.
         """
         end = min(self.i + VIEWPOINT_TAIL + 1, len(self.words))
         comma = next((k for k in range(self.i, end) if self.words[k] == ","), None)
         if comma is None:
             return
         tail = range(self.i, comma)
-        if any(self._is_noun(k) and self.words[k] not in lx.PART_WORDS | lx.PRONOUNS for k in tail):
+        picks = self._longest(lx.SELECTION_CUES, comma + 1) is not None  # "..., choose the lamp": it starts there
+        if not picks and any(self._is_noun(k) and self.words[k] not in lx.PART_WORDS | lx.PRONOUNS for k in tail):
             return
         self.ignored.extend(self.toks[k] for k in tail)
         self.i = comma + 1
@@ -798,8 +875,12 @@ class _Reader:
         if thing is None:
             self.i = save
             return None
-        if thing.node.name.split()[-1] in lx.ENTITY_PARTS:
-            return attach, None  # "with four legs": a part of the entity, not in the graph
+        head = thing.node.name.split()[-1]
+        if head in lx.ENTITY_PARTS | lx.QUALITY_NOUNS and not negated:
+            # "with four legs": a part of the entity, not in the graph; "has a dark brown color", "a
+            # black back", "a glass top": what the part or quality is like, the entity is like
+            self._grow(attach, [a for a in thing.node.attributes if a.split()[-1] in lx.ATTRIBUTE_WORDS])
+            return attach, None
         self._after_noun_phrase(thing)
         things = [thing.node]
         while self._at_word(self.i, "and") and self._noun_phrase_ahead(self.i + 1):
@@ -874,15 +955,17 @@ class _Reader:
             return attach, None
         if word not in {"on", "in", "at", "to", "towards", "toward"}:
             return None
-        j = self.i + 1 + self._at_word(self.i + 1, "the")
+        j = self.i + 1 + self._at_word(self.i + 1, "the", "your", "my")  # "on your left": the viewer's
         found: list[str] = []
         far = False
         while j < len(self.words):
             word = self.words[j]
             if word in lx.UNARY_DIRECTIONS:
                 found.append(lx.UNARY_DIRECTIONS[word])
-            elif word in {"far", "very"}:
-                far = far or word == "far"
+            elif lx.SUPERLATIVE_WORDS.get(word) in _UNARY_SUPERLATIVES:
+                found.append(lx.SUPERLATIVE_WORDS[word])  # "on the leftmost side"
+            elif word in {"far", "very", "furthest", "farthest"}:
+                far = far or word != "very"
             elif not ((found or far) and word in {"hand", "side", "end", "corner", "part", "area"}):
                 break
             j += 1
@@ -1090,6 +1173,7 @@ class _Reader:
         """Read a noun phrase at the cursor and move past it; None (cursor unmoved) when there is none."""
         i, n = self.i, len(self.toks)
         count, superlative, least, possessive_verb, other, rank, ordinal_at = 1, None, False, None, False, 1, -1
+        places: tuple[str, ...] = ()
         possessor: list[int] = []
         name: list[int] = []  # token indices of the name
         while i < n:
@@ -1119,6 +1203,13 @@ class _Reader:
                     continue
                 if word in {"left", "right"} and self._at_word(i + 1, "most"):
                     superlative, i = word + "most", i + 2
+                    continue
+                run = self._place_run(i)
+                if run > i:  # "the upper pipe", "the back right monitor", "the bottom left drawer"
+                    found = [lx.UNARY_DIRECTIONS[self.words[k]] for k in range(i, run)]
+                    if superlative is not None:
+                        found.insert(0, superlative)
+                    superlative, places, i = found[0], (*places, *found[1:]), run
                     continue
                 if word == "far" and self._at_word(i + 1, "left", "right"):  # "the far right table"
                     i += 1
@@ -1173,7 +1264,7 @@ class _Reader:
             if described:  # "the brown one" among the chairs: a chair (brown)
                 attributes, name = self._split_attributes(" ".join([*described, kind.name]))
                 node = QueryNode(name, kind.type, (*attributes, *kind.attributes))
-            return _Mention(node, superlative=superlative)
+            return _Mention(node, superlative=superlative, places=places)
         adjective_noun = name and not any(self._noun_like(k) for k in name) and self._dictionary_noun(name[-1])
         while name and not adjective_noun and not self._noun_like(name[-1]):
             name.pop()  # "the striped" names nothing; "bottle of" is "bottle" (but "the remote" tagged JJ is kept)
@@ -1208,7 +1299,24 @@ class _Reader:
             self._node(possessor, "possessor") if possessor else None,
             "dislike" if least else (possessive_verb or "own"),
             rank if superlative is not None else 1,
+            places,
         )
+
+    def _place_run(self, i: int) -> int:
+        """End of a run of place adjectives before a noun ("upper", "top", "back right"), else ``i``.
+
+        "front" and "back" alone stay in the name ("the front door", "the back wall"); a name the
+        scene holds ("top cabinet" in a scene that has one) is not split either.
+        """
+        run = i
+        while run < len(self.words) and self.words[run] in _PLACE_WORDS:
+            run += 1
+        words = self.words[i:run]
+        if run == i or not self._noun_at(run, allow_one=True) or self._compound_at(i) is not None:
+            return i
+        if not set(words) - {"front", "back", "rear"} or not set(words) - {"left", "right"}:
+            return i  # "the back wall"; "the left (side) lamp" is read on its own
+        return run
 
     def _run_on_to_scene_name(self, name: list[int]) -> tuple[list[int], str | None]:
         """A name whose last word the scene does not hold runs on to a scene name a few words ahead.
@@ -1219,11 +1327,13 @@ class _Reader:
         comparative ("larger") its superlative. Returns the name and that superlative.
         """
         last = name[-1]
-        if not self.scene_words or self.words[last] in self.scene_words or self._in_compound(last):
+        if not self.object_words or self.words[last] in self.scene_words or self._in_compound(last):
             return name, None
         for j in range(last + 1, min(last + 1 + _RUN_ON_REACH, len(self.toks))):
             word = self.words[j]
-            if word in self.scene_words and self._spatial_at(j) is None:
+            if self.toks[j].title and not self.toks[j].initial:
+                break  # "the mug Zoro likes": a name starts a clause
+            if word in self.object_words and self._spatial_at(j) is None:
                 start = next((k for k in range(last + 1, j) if self._compound_at(k) == j + 1), j)
                 skipped = [*name, *range(last + 1, start)]
                 kept = [k for k in skipped if self.words[k] in lx.ATTRIBUTE_WORDS | lx.COLOUR_SHADES or self._shaped(k)]
@@ -1278,6 +1388,8 @@ class _Reader:
             self._add(mention.node, "in", owner)
         elif owner is not None:
             self._add(self._as_agent(owner), mention.owner_verb, mention.node, "abstract")
+        for place in mention.places:
+            self._add(mention.node, place, None, "superlative")
         word = mention.superlative
         if word is None:
             return
@@ -1551,6 +1663,10 @@ def _other(node: QueryNode) -> QueryNode:
 _POSITION_WORDS = frozenset(lx.UNARY_DIRECTIONS) | lx.PREDICATE_NON_ATTRIBUTES
 _ITS_DIRECTION = lx.compile_pattern("to|on|at|in its " + "|".join(lx.ITS_DIRECTIONS) + " hand? side?")
 _OTHER_TWO = lx.compile_pattern("the? other two|2 ones?")
+#: Adjectives that place a thing among its kind when they come before its noun ("the upper pipe").
+_PLACE_WORDS = frozenset({"upper", "top", "bottom", "front", "back", "rear", "left", "right", "center", "centre"})
+#: Superlatives a place without an anchor names ("on the top right", "on the leftmost side").
+_UNARY_SUPERLATIVES = frozenset(lx.UNARY_DIRECTIONS.values())
 #: How far past a name its phrase may run on to a scene name, and what ends the search.
 _RUN_ON_REACH = 6
 _RUN_ON_STOPS = frozenset({"DT", "IN", "PRP", "PRP$", "WDT", "WP", "VBZ", "VBP", "VBD", "MD", "TO", ",", ".", ":"})

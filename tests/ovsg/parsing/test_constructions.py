@@ -81,7 +81,7 @@ def test_several_sentences_make_one_graph(parser: OfflineParser, text: str, expe
         ("the stool on the far side", "target @ stool; stool -- backmost [superlative]"),
         ("the mug in the middle", "target @ mug; mug -- middle [superlative]"),
         ("the clock up high", "target @ clock; clock -- highest [superlative]"),
-        ("the jar on the top shelf", "target @ jar; jar -- on -- top shelf"),
+        ("the jar on the top shelf", "target @ jar; shelf -- highest [superlative]; jar -- on -- shelf"),
         ("the bowl closest to the viewer", "target @ bowl; bowl -- frontmost [superlative]"),
         # one anchor for two phrases
         (
@@ -161,8 +161,8 @@ def test_negation(parser: OfflineParser, text: str, expected: str) -> None:
         # an anchor of the target's own name is another entity of its kind, attributes kept
         ("the red cup. it is left of the green cup.", "target @ cup (red); cup (red) -- left of -- other cup (green)"),
         (
-            "the tall lamp is behind the lamp with the shade",
-            "target @ lamp (tall); lamp (tall) -- behind -- other lamp; shade -- near -- other lamp",
+            "the tall lamp is behind the lamp with the vase",
+            "target @ lamp (tall); lamp (tall) -- behind -- other lamp; vase -- near -- other lamp",
         ),
         (
             "the stool next to the stool that is tight against the bar",
@@ -263,3 +263,58 @@ ROOM = SceneVocabulary(
 )
 def test_names_read_against_the_scene(text: str, expected: str) -> None:
     assert read_query(text, ROOM).graph == parse_dsl(expected), text
+
+
+@pytest.mark.parametrize(
+    "text, expected",
+    [
+        # a selection phrase after the scene is set names the target; what came before is context
+        (
+            "On the shelf with a clock on the same wall, choose the vase on the left.",
+            "target @ vase; vase -- leftmost [superlative]; vase -- on -- shelf; clock -- on -- wall",
+        ),
+        (
+            "Look at the two stools by the bar. You want the plant to the right.",
+            "target @ plant; plant -- rightmost [superlative]",
+        ),
+        ("choose the lamp by the sofa", "target @ lamp; lamp -- by -- sofa"),
+        # a viewer clause before the selection phrase ends at its comma, whatever it names
+        (
+            "When you enter the study through the hall, you will find the easel on your right",
+            "target @ easel; easel -- rightmost [superlative]; view @ study {region}",
+        ),
+        # "it is the X" in a later sentence names the target when X is another kind of thing
+        (
+            "There is a sofa between two lamps. It is the lamp on the left.",
+            "target @ lamp; sofa -- between -- lamp & lamp; lamp -- leftmost [superlative]",
+        ),
+        ("the stool is red. it is a small seat by the bar.", "target @ stool (red); stool (red) -- by -- bar"),
+        ("the mug is by the sink. it is the white mug.", "target @ mug (white); mug (white) -- by -- sink"),
+        # a place without an anchor, said with "your" or a superlative
+        ("the vase on your left", "target @ vase; vase -- leftmost [superlative]"),
+        (
+            "this is a grey stool. it is on the rightmost side.",
+            "target @ stool (grey); stool (grey) -- rightmost [superlative]",
+        ),
+    ],
+)
+def test_what_the_speaker_picks(parser: OfflineParser, text: str, expected: str) -> None:
+    check(parser, text, expected)
+
+
+@pytest.mark.parametrize(
+    "text, expected",
+    [
+        # a part or a quality of the entity says what the entity is like, and is no entity itself
+        ("the stool with a red seat", "target @ stool (red)"),
+        ("a desk with a glass top by the lamp", "target @ desk (glass); desk (glass) -- by -- lamp"),
+        (
+            "the stool has a light green color. it is by the bar.",
+            "target @ stool (light green); stool (light green) -- by -- bar",
+        ),
+        ("the stool with three legs", "target @ stool"),
+        ("the stool without a bag on it", "target @ stool; bag -- !on -- stool"),
+    ],
+)
+def test_parts_and_qualities_describe_the_entity(parser: OfflineParser, text: str, expected: str) -> None:
+    check(parser, text, expected)
