@@ -135,6 +135,7 @@ class _Mention:
     owner_verb: str = "own"  # "Zoro's favourite": like
     rank: int = 1  # "the second chair from the left": the superlative's rank
     places: tuple[str, ...] = ()  # "the back right monitor": more unary superlatives (backmost)
+    pointed: bool = False  # "this desk": a demonstrative, which points at the target
 
 
 @PARSERS.register("offline")
@@ -291,6 +292,8 @@ class _Reader:
         self.top: QueryNode | None = None  # what the sentence being read is about
         self.target: QueryNode | None = None
         self.kind: QueryNode | None = None  # what "the one" stands for ("among the chairs, the one ...")
+        #: What the group clause says of its kind ("of the lamps on the desk,"): it holds for the target.
+        self.group_relations: list[tuple[str, QueryNode]] = []
         self.edges: list[QueryEdge] = []
         self.mentions: list[QueryNode] = []
         self.ignored: list[_Tok] = []
@@ -303,6 +306,8 @@ class _Reader:
         #: writes them into every mention of the node.
         self.grown: dict[tuple[str, str, tuple[str, ...]], list[str]] = {}
         self.later = False  # reading a sentence after the one that named the target
+        #: Entities named with "this": in a description that opens with "there is", the target.
+        self.pointed: list[QueryNode] = []
         #: The last relation read, (subject, phrase): what ", not the window sill" denies.
         self.last_relation: tuple[QueryNode, str] | None = None
 
@@ -312,6 +317,7 @@ class _Reader:
             self._sentence()
         if self.target is None:
             self._fall_back()
+        self._pointed_target()
         if self.target is None:
             raise ValueError(
                 f"could not find what to look for in {excerpt(self.text)}: it names no object, agent or region to "
@@ -322,6 +328,23 @@ class _Reader:
         if unread:
             log.warning("offline parser: could not read %s of %s", clip("; ".join(unread)), excerpt(self.text))
         return ParsedQuery(self._grown_graph(), tuple(unread))
+
+    def _pointed_target(self) -> None:
+        """ "There are some plants next to this cabinet": the cabinet is meant, the plants set the scene.
+
+        A description that opens with "there is / are" and later points at another kind of thing
+        with "this" is about that thing; the relations read stay as they are ("that" more often
+        points back: "it is by that wall").
+        """
+        if self.target is None or self.words[:1] != ["there"] or not self._at_word(1, "is", "are", "'s", "was"):
+            return
+        target = self.target
+        pointed = (
+            n
+            for n in self.pointed
+            if n.type == "object" and n.name.split()[-1] not in {*target.name.split(), *lx.SURFACE_WORDS}
+        )
+        self.target = next((n for n in pointed if n.name not in lx.GENERIC_NOUNS), target)
 
     def _grown_graph(self) -> QueryGraph:
         """The graph with the attributes said of a node later ("the table. It is brown.") in every mention."""
@@ -388,7 +411,7 @@ class _Reader:
             self._skip_fillers()
             self._viewpoint()
             self._group()
-            fronted = self._fronted_relations()
+            fronted = [*self.group_relations, *self._fronted_relations()]
             mention = self._noun_phrase()
             if mention is not None and mention.node.name in lx.GENERIC_NOUNS:
                 mention = self._named_after_copula() or mention  # "the object is a blue pillow"
@@ -637,10 +660,12 @@ class _Reader:
             return
         save, self.i = self.i, end
         mention = self._noun_phrase()
-        if mention is None or not self._at_word(self.i, ","):
+        relations = self._relations_to_comma() if mention is not None else None
+        if mention is None or relations is None:  # "of the two tables under the window, the one ..."
             self.i = save
             return
         self.kind = mention.node
+        self.group_relations = relations
         self.i += 1
         self._skip_fillers()
 
@@ -654,12 +679,53 @@ class _Reader:
             entry, end = found
             save, self.i = self.i, end
             anchor = self._noun_phrase()
+            kind = self._kind_with() if anchor is not None else None
             if anchor is None or not (self._at_word(self.i, ",") or self._longest(lx.LEADING_FILLERS, self.i)):
                 self.i = save
                 return fronted
             self._after_noun_phrase(anchor)
-            fronted.append((entry.phrase or lx.clean_spatial(self.words[save:end]), anchor.node))
+            if anchor.node.name not in lx.PART_WORDS:  # "on the side with three chairs": no entity
+                fronted.append((entry.phrase or lx.clean_spatial(self.words[save:end]), anchor.node))
+            if kind is not None:
+                self.kind, kind_relations = kind
+                fronted.extend(kind_relations)
             self._skip_fillers()
+
+    def _kind_with(self) -> tuple[QueryNode, list[tuple[str, QueryNode]]] | None:
+        """ "(on the wall) with two pictures (hung above the bed),": the kind the description picks from.
+
+        Read up to a comma: the things named after "with", which "the one" then stands for, and
+        the relations said of them, which hold for the target. None (cursor unmoved) otherwise.
+        """
+        save = self.i
+        if not self._at_word(self.i, "with", "having"):
+            return None
+        self.i += 1
+        mention = self._noun_phrase()
+        relations = self._relations_to_comma() if mention is not None else None
+        if mention is None or relations is None:
+            self.i = save
+            return None
+        self._after_noun_phrase(mention)
+        return mention.node, relations
+
+    def _relations_to_comma(self) -> list[tuple[str, QueryNode]] | None:
+        """Spatial relations and their anchors up to the next comma ("pushed against the wall under the
+        window,"), the cursor left at the comma; None when anything else comes first."""
+        relations: list[tuple[str, QueryNode]] = []
+        while not self._at_word(self.i, ","):
+            while self._at_word(self.i, *lx.GLUE) and self._spatial_at(self.i) is None:
+                self.i += 1  # "pushed against the wall", "that are on it"
+            start, found = self.i, self._spatial_at(self.i)
+            if found is None or found[0].inverse:
+                return None
+            self.i = found[1]
+            anchor = self._noun_phrase()
+            if anchor is None:
+                return None
+            self._after_noun_phrase(anchor)
+            relations.append((found[0].phrase or lx.clean_spatial(self.words[start : found[1]]), anchor.node))
+        return relations
 
     # ------------------------------------------------------------------ modifiers of a noun phrase
     def _modifiers(self, top: QueryNode) -> None:
@@ -1007,6 +1073,9 @@ class _Reader:
         if entry.inverse:
             self._add(anchor, phrase, attach, negated=negated)
             return attach, (attach, phrase, True)
+        if anchor.name == f"other {attach.name}" and _MIDDLE_OF.match(phrase):
+            self._add(attach, "middle", None, "superlative")  # "in the middle of the group": among its kind
+            return attach, None
         if phrase == "facing" and anchor.name in lx.FACING_DIRECTIONS:
             self.unread.append(f"'facing {anchor.name}': an orientation, which the graph cannot state")
             return attach, None
@@ -1166,14 +1235,18 @@ class _Reader:
         if mention is None:
             return None
         self._after_noun_phrase(mention)
-        other = self._other_than(subject, mention.node)
-        return other if other is not mention.node else self._resolve(mention.node)
+        node = mention.node
+        if node.name in lx.COLLECTIVE_NOUNS and node.name not in self.vocab.objects and subject.type == "object":
+            return _other(QueryNode(subject.name, subject.type))  # "at the end of the row": the others of its kind
+        other = self._other_than(subject, node)
+        return other if other is not node else self._resolve(node)
 
     def _noun_phrase(self, role: str | None = None) -> _Mention | None:
         """Read a noun phrase at the cursor and move past it; None (cursor unmoved) when there is none."""
         i, n = self.i, len(self.toks)
         count, superlative, least, possessive_verb, other, rank, ordinal_at = 1, None, False, None, False, 1, -1
         places: tuple[str, ...] = ()
+        pointed = False
         possessor: list[int] = []
         name: list[int] = []  # token indices of the name
         while i < n:
@@ -1181,6 +1254,7 @@ class _Reader:
             if not name:
                 if (word in lx.DETERMINERS or tok.tag in {"DT", "PDT", "PRP$"}) and word != "one":
                     other = other or word in {"other", "another"}
+                    pointed = pointed or word in {"this", "these"}
                     i += 1
                     continue
                 if word in lx.SUBJECTIVE_WORDS and self._noun_at(i + 1, allow_one=True):
@@ -1300,6 +1374,7 @@ class _Reader:
             "dislike" if least else (possessive_verb or "own"),
             rank if superlative is not None else 1,
             places,
+            pointed,
         )
 
     def _place_run(self, i: int) -> int:
@@ -1383,6 +1458,8 @@ class _Reader:
         self.mentions.append(mention.node)
         if mention.count >= 2:
             self.kinds.append(mention.node)
+        if mention.pointed:
+            self.pointed.append(mention.node)
         owner = mention.owner
         if owner is not None and owner.type == "region":
             self._add(mention.node, "in", owner)
@@ -1663,6 +1740,8 @@ def _other(node: QueryNode) -> QueryNode:
 _POSITION_WORDS = frozenset(lx.UNARY_DIRECTIONS) | lx.PREDICATE_NON_ATTRIBUTES
 _ITS_DIRECTION = lx.compile_pattern("to|on|at|in its " + "|".join(lx.ITS_DIRECTIONS) + " hand? side?")
 _OTHER_TWO = lx.compile_pattern("the? other two|2 ones?")
+#: "in the middle of", "at the center of": said of a thing among others of its kind, the middle one.
+_MIDDLE_OF = re.compile(r"^(in|at) (the )?(very )?(middle|center|centre) of$")
 #: Adjectives that place a thing among its kind when they come before its noun ("the upper pipe").
 _PLACE_WORDS = frozenset({"upper", "top", "bottom", "front", "back", "rear", "left", "right", "center", "centre"})
 #: Superlatives a place without an anchor names ("on the top right", "on the leftmost side").

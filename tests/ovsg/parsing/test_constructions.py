@@ -318,3 +318,52 @@ def test_what_the_speaker_picks(parser: OfflineParser, text: str, expected: str)
 )
 def test_parts_and_qualities_describe_the_entity(parser: OfflineParser, text: str, expected: str) -> None:
     check(parser, text, expected)
+
+
+@pytest.mark.parametrize(
+    "text, expected",
+    [
+        # place words before a noun rank it among its kind; "front" or "back" alone stays in the name
+        ("the upper vent", "target @ vent; vent -- highest [superlative]"),
+        (
+            "the back left speaker",
+            "target @ speaker; speaker -- leftmost [superlative]; speaker -- backmost [superlative]",
+        ),
+        ("the front door", "target @ front door"),
+        # a bare collective noun is the others of the thing's kind
+        ("the stool in the middle of the group", "target @ stool; stool -- middle [superlative]"),
+        ("the stool at the end of the row", "target @ stool; stool -- at the end of -- other stool"),
+    ],
+)
+def test_places_among_its_kind(parser: OfflineParser, text: str, expected: str) -> None:
+    check(parser, text, expected)
+
+
+@pytest.mark.parametrize(
+    "text, expected",
+    [
+        # a fronted place with the kind picked from: "the one" is of that kind, on that place
+        (
+            "On the shelf with three vases, it is the one on the left.",
+            "target @ vase; vase -- on -- shelf; vase -- leftmost [superlative]",
+        ),
+        (
+            "Beside the bed with two lamps standing on the floor, the lamp on the right.",
+            "target @ lamp; lamp -- beside -- bed; lamp -- on -- floor; lamp -- rightmost [superlative]",
+        ),
+        # a group clause with relations of its own
+        (
+            "Of the three stools by the bar, it is the one closest to the door",
+            "target @ stool; stool -- by -- bar; stool -- closest to [superlative] -- door",
+        ),
+        # "there is ... this X": the X is meant
+        ("There are two bags next to this sofa.", "target @ sofa; bag -- next to -- sofa"),
+        ("there is a grey stool. this stool is by the bar.", "target @ stool (grey); stool (grey) -- by -- bar"),
+        (
+            "there is a stool by the bar. it is near that wall.",
+            "target @ stool; stool -- by -- bar; stool -- near -- wall",
+        ),
+    ],
+)
+def test_the_kind_picked_from(parser: OfflineParser, text: str, expected: str) -> None:
+    check(parser, text, expected)
