@@ -336,10 +336,12 @@ class Grounder:
                 f"scene {self.graph.name!r} has no {query.target.type} nodes, so the target "
                 f"{query.target.name!r} cannot be grounded (it has: {', '.join(self.graph.types)})"
             )
-        best = self.graph.nodes[nodes[int(dist.argmin())]]
+        best_index = nodes[int(dist.argmin())]
+        best = self.graph.nodes[best_index]
         encoder = self.graph.encoders.for_node_type(query.target.type)
         labels = self.graph.labels(best.type).features
-        weak = weak_match(query.target.name, best.text, float(dist.min()), encoder, labels)
+        by_feature = bool(self._read_by_feature[best_index])
+        weak = weak_match(query.target.name, best.text, float(dist.min()), encoder, labels, read_words=not by_feature)
         if weak:
             log.warning(
                 "no %s in scene %s matches %s well (closest: %s at distance %.2f; %s); the results are guesses",
@@ -626,7 +628,9 @@ class Grounder:
         return {"pose": "pose pair", "between": "position between the two", "rank": "rank among candidates"}[edge.kind]
 
 
-def weak_match(name: str, label: str, distance: float, encoder: TextEncoder, features: np.ndarray) -> str | None:
+def weak_match(
+    name: str, label: str, distance: float, encoder: TextEncoder, features: np.ndarray, read_words: bool = True
+) -> str | None:
     """Why a target name's best match (``label`` at ``distance``) is weak, or None when it is not.
 
     Three ways: nothing is close (``WEAK_MATCH_DISTANCE``); the name holds words its encoder cannot
@@ -634,12 +638,16 @@ def weak_match(name: str, label: str, distance: float, encoder: TextEncoder, fea
     a middling match (``KIND_MISMATCH_DISTANCE``) where name and label each hold a word the other
     lacks, two kinds of one thing ("drop table" and "kitchen table"). Sentence features of phrases
     that share one word sit near 0.5 whatever the other words say, so distance alone misses these.
+    The word checks compare the name with labels; ``read_words=False`` skips them for a match that
+    CLIP read from an instance feature, where the label is not what matched.
 
     Shapes:
         features: (U, D) unit rows, the distinct labels of the scene nodes of the target's type.
     """
     if distance > WEAK_MATCH_DISTANCE:
         return "nothing in the scene resembles it"
+    if not read_words:
+        return None
     words = [w for w in name.split() if w not in ("other", "another")]
     unread = [
         w

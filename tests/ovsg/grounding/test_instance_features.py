@@ -54,8 +54,8 @@ def _write(folder: Path, name: str, objects: list[dict]) -> Path:
 @pytest.fixture(scope="module")
 def scenes(tiny_clip, tmp_path_factory: pytest.TempPathFactory) -> dict[str, Path]:
     """'things': two things, one of which looks like a guitar; 'mugs': two mugs, the blue-coloured one looks
-    like a red mug, and a cup without a feature."""
-    guitar, thing, red_mug, mug = _features(tiny_clip, ["guitar", "thing", "red mug", "mug"])
+    like a red mug, and a cup without a feature; 'rare': a thing that looks like a theremin, and a thing."""
+    guitar, thing, red_mug, mug, theremin = _features(tiny_clip, ["guitar", "thing", "red mug", "mug", "theremin"])
     folder = tmp_path_factory.mktemp("scenes")
     mugs = [
         _object(3, "mug", red_mug, color=[40, 60, 200]),  # its mean point colour says blue; the image says red
@@ -63,7 +63,12 @@ def scenes(tiny_clip, tmp_path_factory: pytest.TempPathFactory) -> dict[str, Pat
         _object(5, "cup"),
     ]
     things = [_object(1, "thing", guitar), _object(2, "thing", thing), _object(5, "cup")]
-    return {"things": _write(folder, "things", things), "mugs": _write(folder, "mugs", mugs)}
+    rare = [_object(1, "thing", theremin), _object(2, "thing", thing)]  # MiniLM does not know "theremin" whole
+    return {
+        "things": _write(folder, "things", things),
+        "mugs": _write(folder, "mugs", mugs),
+        "rare": _write(folder, "rare", rare),
+    }
 
 
 def _ground(capsys, *args: str) -> list[dict]:
@@ -81,6 +86,14 @@ def test_the_feature_names_what_the_label_does_not(capsys, caplog, encoders, tin
     assert by_feature[0]["explanation"]["target"]["node_distance"] < 0.01
     assert all(r["score"] < by_feature[0]["score"] for r in by_feature[1:])
     assert "well" not in caplog.text  # the feature is a good match, not a guess
+
+
+def test_a_word_only_clip_reads_is_no_weak_match(capsys, caplog, encoders, tiny_clip, scenes) -> None:
+    by_label = _ground(capsys, str(scenes["rare"]), "target @ theremin")
+    assert by_label[0]["tied"] == 1 and "matches 'theremin' well" in caplog.text
+    caplog.clear()
+    by_feature = _ground(capsys, str(scenes["rare"]), "target @ theremin", *tiny_clip.flags())
+    assert by_feature[0]["id"] == 1 and "well" not in caplog.text  # the feature matched, whatever MiniLM knows
 
 
 def test_colour_words_are_read_from_the_feature_not_the_colour_table(capsys, encoders, tiny_clip, scenes):
