@@ -216,6 +216,19 @@ def start_run(cfg: DictConfig) -> str:
     return sha
 
 
+def seed_model_init(seed: int) -> None:
+    """Seed torch just before the model is built, so its initial weights follow from ``seed`` alone.
+
+    Loading an encoder or a checkpoint builds modules (initialised, then overwritten) and so draws from
+    the global generator, but only in the process that loads it first: without this, a run started in
+    a fresh process and the same run after another one in the same process (a test session, a sweep's
+    worker) began from different weights.
+    """
+    import torch
+
+    torch.manual_seed(seed)
+
+
 class _NoTips(logging.Filter):
     """Drops Lightning's advertisements ("💡 Tip: ... try installing litlogger")."""
 
@@ -260,6 +273,8 @@ def fit_and_export(cfg: DictConfig, prepare: Callable[[DictConfig], Job]) -> dic
     trainer.fit(job.module, datamodule=job.datamodule)  # with the data set-up Lightning runs (the SRP's)
     fit_s = time.perf_counter() - fit_started
     metrics: dict[str, Any] = {k: round(float(v), 5) for k, v in trainer.callback_metrics.items()}
+    if not trainer.is_global_zero:  # DDP: every process holds the same weights; the first evaluates and exports
+        return metrics
 
     model = job.module.model.eval()
     sections, after = job.finish(model)
@@ -279,7 +294,8 @@ def fit_and_export(cfg: DictConfig, prepare: Callable[[DictConfig], Job]) -> dic
             **job.training,
             "epochs": trainer.current_epoch,
             "steps": trainer.global_step,
-            "batch_size": job.datamodule.batch_size,
+            "batch_size": job.datamodule.batch_size,  # the effective batch, shared by the processes
+            "processes": trainer.world_size,
             "threads": torch.get_num_threads(),
             "fit_seconds": round(fit_s, 1),
             "total_seconds": round(total_s, 1),
