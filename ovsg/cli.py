@@ -26,6 +26,7 @@ from ovsg.grounding.documents import ground_document, parse_document
 from ovsg.parsing import PARSERS, SceneVocabulary, parse_query, parse_query_with_report
 from ovsg.quoting import excerpt
 from ovsg.scenes import SCENE_HELP
+from ovsg.spatial.frames import FRAMES
 
 log = logging.getLogger("ovsg")
 #: ``ovsg eval NAME``: each module has ``add_arguments(parser)`` and ``run(args) -> int`` and imports lazily.
@@ -90,7 +91,7 @@ def build_parser() -> argparse.ArgumentParser:
     ground.add_argument(
         "--frame",
         default=GroundingConfig.frame,
-        choices=("world", "anchor"),
+        choices=FRAMES,
         help=f"frame of left/right/front/behind without a viewpoint (default: {GroundingConfig.frame})",
     )
     ground.add_argument("--top-k", type=int, default=5)

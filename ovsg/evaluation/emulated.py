@@ -48,6 +48,7 @@ from ovsg.grounding.config import GroundingConfig, add_ablate_argument, add_spat
 from ovsg.parsing import PARSERS
 from ovsg.query.dsl import format_dsl
 from ovsg.query.graph import QueryGraph
+from ovsg.spatial.frames import FRAMES
 
 if TYPE_CHECKING:
     from ovsg.graph.scene_graph import Node
@@ -95,7 +96,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     )
     add_spatial_scorer_argument(parser)
     add_ablate_argument(parser)
-    parser.add_argument("--frame", default="world", choices=("world", "anchor"), help="frame of left/right/front")
+    parser.add_argument("--frame", default="world", choices=FRAMES, help="frame of left/right/front")
     parser.add_argument(
         "--vocabulary-study",
         action="store_true",

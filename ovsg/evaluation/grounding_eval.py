@@ -34,6 +34,7 @@ from ovsg.parsing.base import ParsedQuery
 from ovsg.query.dsl import format_dsl
 from ovsg.query.graph import QueryGraph
 from ovsg.scenes.scannet import ScanNetScenes
+from ovsg.spatial.frames import FRAMES
 
 log = logging.getLogger(__name__)
 
@@ -44,7 +45,7 @@ def add_common_arguments(parser: argparse.ArgumentParser, default_frame: str) ->
     add_method_argument(parser)  # choices: the names in ovsg.scorers.SCORERS
     parser.add_argument("--parser", default="offline", choices=PARSERS.names(), help="query parser")
     add_spatial_scorer_argument(parser)
-    parser.add_argument("--frame", default=default_frame, choices=("world", "anchor"), help="frame of left/right/front")
+    parser.add_argument("--frame", default=default_frame, choices=FRAMES, help="frame of left/right/front")
     add_ablate_argument(parser)
     take = parser.add_mutually_exclusive_group()
     take.add_argument(

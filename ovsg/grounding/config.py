@@ -7,7 +7,7 @@ from dataclasses import dataclass
 
 from ovsg.scorers import SCORERS, ScorerParams
 from ovsg.scorers.graph_scorers import TreeReduction
-from ovsg.spatial.frames import FrameName
+from ovsg.spatial.frames import FRAMES, FrameName
 from ovsg.spatial.scorer import SPATIAL_SCORERS, SpatialScorer
 
 #: Settings that change what a ``MatchTable`` holds (the frame does not: distances stay distances);
@@ -52,11 +52,14 @@ class GroundingConfig:
     #: Spatial scorer for spatial relations: "srp" (the trained SRP, checkpoints/srp/srp_base) or
     #: "rules" (the geometric baseline); the SRP is the default since it matched the rules on Sr3D.
     spatial_scorer: str = "srp"
-    #: Frame for left/right/front/behind when the query names no viewpoint: the anchor's own facing
-    #: frame where it is known (else world axes), or world axes always. "anchor" is the default
-    #: because both human-written development sets read better in it (Nr3D dev 62.16 vs 61.84,
-    #: ScanRefer dev 60.8 vs 59.9 at commit 462fddf); the emulated protocol states its facts in the
-    #: world frame and grounds in it.
+    #: Frame for left/right/front/behind when the query names no viewpoint: "anchor" (the anchor's
+    #: own facing frame where it is known, else world axes), "room" (the anchor's facing frame where
+    #: known, else a speaker amid the room's objects looking at the anchor) or "world" (world axes
+    #: always). At commit 8e6c18d the development sets read room / anchor / world as Nr3D 63.24 /
+    #: 63.14 / 62.70 and ScanRefer 61.7 / 61.2 / 60.3: "room" is ahead by a handful of sentences, and
+    #: it reads a scene written on a map ("right of the espresso machine" in the demo: east) as seen
+    #: from wherever the room's objects gather, so "anchor" stays the default. The emulated protocol
+    #: states its facts in the world frame and grounds in it.
     frame: FrameName = "anchor"
     #: Referring expressions compare: "the mirror near the curtain" is the mirror nearer to it than the
     #: others. When set, the distance of a comparative spatial edge (near, left of, ...; see
@@ -99,8 +102,8 @@ class GroundingConfig:
         for name in ("max_candidates", "neighbour_k", "top_k"):
             if getattr(self, name) < 1:
                 raise ValueError(f"GroundingConfig.{name} must be >= 1, got {getattr(self, name)}")
-        if self.frame not in ("world", "anchor"):
-            raise ValueError(f"GroundingConfig.frame must be 'world' or 'anchor', got {self.frame!r}")
+        if self.frame not in FRAMES:
+            raise ValueError(f"GroundingConfig.frame must be one of {', '.join(FRAMES)}, got {self.frame!r}")
         if self.tree_reduction not in ("max", "sum"):
             raise ValueError(f"GroundingConfig.tree_reduction must be 'max' or 'sum', got {self.tree_reduction!r}")
         object.__setattr__(self, "ablate", tuple(sorted(set(self.ablate))))

@@ -39,7 +39,7 @@ from ovsg.quoting import excerpt
 from ovsg.scorers import SCORERS, EdgePairs, MatchTable, ScoredCandidates
 from ovsg.scorers.graph_scorers import context_likelihood, likelihood
 from ovsg.scorers.match_table import negated_pairs
-from ovsg.spatial.frames import WORLD_LOOK, look_for_anchor, to_frame
+from ovsg.spatial.frames import WORLD_LOOK, look_for_anchor, look_for_anchor_or_viewer, to_frame
 from ovsg.spatial.keywords import UnknownPhraseError
 from ovsg.spatial.parts import part_distance, part_word
 from ovsg.spatial.rules import between_fraction
@@ -130,6 +130,9 @@ class Grounder:
         self.names = SceneNames(graph)
         self._read_by_feature = _read_by_feature(graph)  # (N,) whose names CLIP reads against an instance feature
         self._names_read: dict[QueryNode, tuple[np.ndarray, np.ndarray, np.ndarray]] = {}
+        #: Where a speaker without a stated viewpoint stands in the "room" frame: amid the objects.
+        objects = graph.of_type("object") if "object" in graph.types else np.arange(len(graph.nodes))
+        self._room_xy = np.median(graph.centers[objects, :2], axis=0) if len(objects) else np.zeros(2)
 
     # ----------------------------------------------------------------- public
     def ground(self, query: QueryGraph | str, top_k: int | None = None) -> list[GroundingResult]:
@@ -527,6 +530,9 @@ class Grounder:
                 look = np.where(np.all(np.isfinite(self.graph.facing[anchor]), axis=1)[:, None], own, look)
         elif self.config.frame == "anchor":
             look = look_for_anchor(self.graph.facing[anchor])
+        elif self.config.frame == "room":
+            centres = self.graph.centers[anchor, :2]
+            look = look_for_anchor_or_viewer(self.graph.facing[anchor], self._room_xy, centres)
         else:
             look = np.broadcast_to(WORLD_LOOK, (len(anchor), 2))
         origin = self.graph.centers[anchor, :2]

@@ -372,7 +372,10 @@ class _Reader:
         target = self.target
         if target is None or node.type != target.type:
             return False
-        if node.name != target.name and not (merge and target.name.endswith(" " + node.name)):
+        shortened = target.name.endswith(" " + node.name) or (
+            target.name.startswith(node.name + " ") and bool(self.vocab.objects) and node.name not in self.vocab.objects
+        )  # "the counter" for the kitchen counter; "the wardrobe" for the wardrobe closet, not "the tv" for a tv stand
+        if node.name != target.name and not (merge and shortened):
             return False  # an anchor "the table" is not the end table, a later "The table is ..." is
         have = {*target.attributes, *self.grown.get(target.key, ())}
         return set(node.attributes) <= have or (merge and not have)
@@ -462,6 +465,15 @@ class _Reader:
             self.i += 1
         self.i += 1  # the sentence end
 
+    def _restates_target(self, mention: _Mention) -> bool:
+        """ "(it is) the third chair from the right": the target named again, with what the phrase says of it."""
+        assert self.target is not None
+        if mention.node.name == "one" or not self._names_target(mention.node, merge=True):
+            return False
+        self._grow(self.target, mention.node.attributes)
+        self._after_noun_phrase(replace(mention, node=self.target))
+        return True
+
     def _renamed_target(self) -> bool:
         """ "There is a bookshelf between two doors. It is the door on the left.": the target is named now.
 
@@ -482,6 +494,9 @@ class _Reader:
         save, self.i = self.i, i
         mention = self._noun_phrase()
         assert self.target is not None
+        if mention is not None and self._restates_target(mention):
+            self._modifiers(self.target)
+            return True
         if (
             mention is None
             or mention.node.type != "object"
@@ -770,6 +785,13 @@ class _Reader:
             if word in {"the", "a"} and self._at_word(self.i + 1, "one"):
                 self.i += 2
                 continue
+            if word in {"is", "'s"} and self._at_word(self.i + 1, "the") and top is self.target:
+                save, self.i = self.i, self.i + 1
+                mention = self._noun_phrase()  # "the black chair is the third black chair next to ..."
+                if mention is not None and self._restates_target(mention):
+                    attach, described, repeat = top, top, None
+                    continue
+                self.i = save
             if word in lx.INTENSIFIERS and self._spatial_at(self.i) is None and self._relation_ahead(self.i + 1):
                 self.i += 1
                 continue
@@ -1435,6 +1457,7 @@ class _Reader:
 
     def _direction_at(self, i: int) -> tuple[str, int] | None:
         """ "from the left", "to the right", "on the top": the directional superlative and where it ends."""
+        i += self._at_word(i, "in") and self._at_word(i + 1, "from")  # "the fourth chair in from the left"
         i += self._at_word(i, "from", "to", "on", "at")
         i += self._at_word(i, "the")
         if i < len(self.words) and self.words[i] in lx.ORDINAL_DIRECTIONS:
@@ -1474,6 +1497,11 @@ class _Reader:
             self._add(mention.node, word, None, "superlative", rank=mention.rank)
             return
         preposition = lx.ANCHORED_SUPERLATIVES[word]
+        direction = self._direction_at(self.i) if word in {"farthest", "furthest"} else None
+        if direction is not None and not self._at_word(direction[1], "of"):
+            self._add(mention.node, direction[0], None, "superlative")  # "the furthest chair to the right"
+            self.i = direction[1]
+            return
         if self._at_word(self.i, "to", "from", "of"):
             self.i += 1
             anchor = self._anchor(mention.node)

@@ -15,6 +15,7 @@ from ovsg.parsing import PARSERS
 from ovsg.registry import Registry
 from ovsg.scorers import SCORERS
 from ovsg.session import GroundOptions
+from ovsg.spatial.frames import FrameName
 from ovsg.spatial.scorer import SPATIAL_SCORERS
 
 #: Longest query text accepted (characters); the longest development-set description is ~600.
@@ -52,7 +53,7 @@ class GroundRequest(BaseModel):
     top_k: int = Field(GroundingConfig.top_k, ge=1, le=MAX_TOP_K)
     parser: str = Field("offline", description="a name in ovsg.parsing.PARSERS")
     spatial_scorer: str = Field(GroundingConfig.spatial_scorer, description="a name in ovsg.SPATIAL_SCORERS")
-    frame: Literal["world", "anchor"] = GroundingConfig.frame
+    frame: FrameName = GroundingConfig.frame
     dsl: bool | None = Field(None, description="true: DSL, false: English, null: DSL when it has 'target @'")
     ablate: list[Literal[ABLATABLE_PARTS]] = Field(default_factory=list)  # type: ignore[valid-type]
 

@@ -13,7 +13,9 @@ import numpy as np
 
 from ovsg.graph.box import centers, sizes
 
-FrameName = Literal["world", "anchor"]
+FrameName = Literal["world", "anchor", "room"]
+#: The frames a query without a viewpoint may be read in (``GroundingConfig.frame``).
+FRAMES: tuple[FrameName, ...] = ("world", "anchor", "room")
 WORLD_LOOK = np.array([0.0, 1.0])
 
 
@@ -30,6 +32,16 @@ def look_for_anchor(anchor_facing: np.ndarray) -> np.ndarray:
     unknown = ~np.all(np.isfinite(look), axis=1)
     look[unknown] = WORLD_LOOK
     return look
+
+
+def look_for_anchor_or_viewer(anchor_facing: np.ndarray, viewer_xy: np.ndarray, anchor_xy: np.ndarray) -> np.ndarray:
+    """The anchor's own frame where its facing is known, else a viewer at ``viewer_xy`` looking at it.
+
+    Shapes:
+        anchor_facing: (M, 2) unit or NaN, viewer_xy: (2,), anchor_xy: (M, 2) -> (M, 2) unit.
+    """
+    known = np.all(np.isfinite(anchor_facing), axis=1)[:, None]
+    return np.where(known, look_for_anchor(anchor_facing), look_for_viewer(viewer_xy, anchor_xy))
 
 
 def look_for_viewer(viewer_xy: np.ndarray, target_xy: np.ndarray) -> np.ndarray:

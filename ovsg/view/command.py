@@ -14,6 +14,7 @@ from ovsg.encoders.instance_options import add_instance_encoder_arguments, encod
 from ovsg.grounding.config import GroundingConfig, add_method_argument, add_spatial_scorer_argument
 from ovsg.parsing import PARSERS
 from ovsg.scenes import SCENE_HELP
+from ovsg.spatial.frames import FRAMES
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
@@ -25,9 +26,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--top-k", type=int, default=5)
     p.add_argument("--dsl", action="store_true", help="read the query as DSL (default: when it has 'target @')")
     p.add_argument("--parser", default="offline", choices=PARSERS.names(), help="English query parser")
-    p.add_argument(
-        "--frame", default=GroundingConfig.frame, choices=("world", "anchor"), help="frame of left/right/front/behind"
-    )
+    p.add_argument("--frame", default=GroundingConfig.frame, choices=FRAMES, help="frame of left/right/front/behind")
     p.add_argument("--data-root", default=None, help="folder holding scannet/ (for scannet:<id>)")
     add_method_argument(p)
     add_spatial_scorer_argument(p)

@@ -80,3 +80,30 @@ def test_a_viewpoint_the_scene_lacks_is_a_warning(bedroom, caplog):
 def test_ablating_viewpoints_reads_left_in_the_configured_frame(bedroom):
     grounder = Grounder(bedroom, GroundingConfig(spatial_scorer="rules", ablate=("viewpoints",)))
     assert grounder.ground("target @ lamp; lamp -- left of -- bed; view @ bed -> door")[0].node.id == 2
+
+
+@pytest.fixture(scope="module")
+def study(encoders):
+    """A shelf on the east wall with no known front; the room's things stand west of it."""
+    doc = {
+        "format": "ovsg-scene",
+        "version": 1,
+        "name": "study",
+        "objects": [
+            {"id": 1, "label": "chair", "box": box(2, 3, 0.5, 0.5, 0.9)},
+            {"id": 2, "label": "table", "box": box(3, 3, 1.0, 0.8, 0.7)},
+            {"id": 3, "label": "sofa", "box": box(1, 2, 0.9, 2.0, 0.8)},
+            {"id": 4, "label": "bed", "box": box(2, 1, 2.0, 1.4, 0.5)},
+            {"id": 5, "label": "shelf", "box": box(6, 2.5, 0.4, 1.0, 1.8)},
+            {"id": 6, "label": "cup", "box": box(6, 3.5, 0.1, 0.1, 0.1)},  # north of the shelf
+            {"id": 7, "label": "cup", "box": box(5, 2.5, 0.1, 0.1, 0.1)},  # west of it, towards the room
+        ],
+    }
+    return parse_scene(doc, source="study.json").build(encoders)
+
+
+@pytest.mark.parametrize("frame, cup", [("room", 6), ("anchor", 7), ("world", 7)])
+def test_without_a_viewpoint_the_room_frame_looks_from_amid_the_room(study, frame, cup):
+    """From amid the room (west of the shelf) looking east, left is north; the world frame looks north."""
+    grounder = Grounder(study, GroundingConfig(spatial_scorer="rules", frame=frame))
+    assert grounder.ground("target @ cup; cup -- left of -- shelf")[0].node.id == cup

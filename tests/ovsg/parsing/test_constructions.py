@@ -233,7 +233,9 @@ def test_what_a_later_sentence_could_not_attach_is_reported() -> None:
 
 
 ROOM = SceneVocabulary(
-    objects=frozenset({"armchair", "bookcase", "lamp", "stand", "can", "desk", "wastebasket", "waste bin", "sink"})
+    objects=frozenset(
+        {"armchair", "bookcase", "lamp", "stand", "lamp stand", "can", "desk", "wastebasket", "waste bin", "sink"}
+    )
 )
 
 
@@ -259,6 +261,9 @@ ROOM = SceneVocabulary(
         ),
         ("a u-shaped dark red and white armchair", "target @ armchair (dark red, u-shaped, white)"),
         ("the mug between the jug and lamp", "target @ mug; mug -- between -- jug & lamp"),
+        # the target named again by the first word of its name, when the scene has no such thing
+        ("the waste bin. the waste is by the sink.", "target @ waste bin; waste bin -- by -- sink"),
+        ("the lamp stand. the lamp is on it.", "target @ lamp stand; lamp -- on -- lamp stand"),
     ],
 )
 def test_names_read_against_the_scene(text: str, expected: str) -> None:
