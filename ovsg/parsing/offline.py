@@ -136,6 +136,7 @@ class _Mention:
     rank: int = 1  # "the second chair from the left": the superlative's rank
     places: tuple[str, ...] = ()  # "the back right monitor": more unary superlatives (backmost)
     pointed: bool = False  # "this desk": a demonstrative, which points at the target
+    group: bool = False  # "a row of chairs", "the pile": a group, named by a collective noun
 
 
 @PARSERS.register("offline")
@@ -306,6 +307,8 @@ class _Reader:
         #: writes them into every mention of the node.
         self.grown: dict[tuple[str, str, tuple[str, ...]], list[str]] = {}
         self.later = False  # reading a sentence after the one that named the target
+        self.denying = False  # reading the relation after a "not"
+        self.group_anchor = False  # the last anchor read is a group ("the row", "a stack of books")
         #: Entities named with "this": in a description that opens with "there is", the target.
         self.pointed: list[QueryNode] = []
         #: The last relation read, (subject, phrase): what ", not the window sill" denies.
@@ -411,9 +414,13 @@ class _Reader:
 
     def _sentence(self) -> None:
         if self.target is None:
+            if self._inverted_opening():  # before the fillers: "to" opens "to the left of the sofa is a lamp"
+                return self._sentence_end()
             self._skip_fillers()
             self._viewpoint()
             self._group()
+            if self._inverted_opening():
+                return self._sentence_end()
             fronted = [*self.group_relations, *self._fronted_relations()]
             mention = self._noun_phrase()
             if mention is not None and mention.node.name in lx.GENERIC_NOUNS:
@@ -509,6 +516,46 @@ class _Reader:
         self.target = mention.node
         self._after_noun_phrase(mention)
         self._modifiers(mention.node)
+        return True
+
+    def _inverted_opening(self) -> bool:
+        """ "Hanging on the left wall and to the left of a table is a whiteboard": the target comes last.
+
+        Relations (after a placement word), joined by "and" or commas, then a copula or placement
+        verb, then the target; None of it is read (cursor unmoved) unless all of it is there.
+        """
+        save = self.i
+        while self._at_word(self.i, *lx.GLUE) and self._spatial_at(self.i) is None:
+            self.i += 1  # "hanging", "placed"
+        relations: list[tuple[str, _Mention]] = []
+        while True:
+            found = self._relation_phrase_at(self.i)
+            if found is None or found[0].inverse:
+                break
+            self.i = found[2]
+            anchor = self._noun_phrase()
+            if anchor is None:
+                break
+            relations.append((found[1], anchor))
+            if not (self._at_word(self.i, "and", ",") and self._spatial_at(self.i + 1) is not None):
+                break
+            self.i += 1
+        self.i += self._at_word(self.i, ",")
+        if not relations or not self._at_word(self.i, "is", "are", "sits", "stands", "sit", "stand", "lies", "hangs"):
+            self.i = save
+            return False
+        self.i += 1
+        subject = self._noun_phrase()
+        if subject is None or subject.node.name == "one":
+            self.i = save
+            return False
+        for _, anchor in relations:
+            self._after_noun_phrase(anchor)
+        self.target = subject.node
+        self._after_noun_phrase(subject)
+        for phrase, anchor in relations:
+            self._add(subject.node, phrase, anchor.node)
+        self._modifiers(subject.node)
         return True
 
     def _named_after_copula(self) -> _Mention | None:
@@ -731,15 +778,15 @@ class _Reader:
         while not self._at_word(self.i, ","):
             while self._at_word(self.i, *lx.GLUE) and self._spatial_at(self.i) is None:
                 self.i += 1  # "pushed against the wall", "that are on it"
-            start, found = self.i, self._spatial_at(self.i)
+            found = self._relation_phrase_at(self.i)
             if found is None or found[0].inverse:
                 return None
-            self.i = found[1]
+            self.i = found[2]
             anchor = self._noun_phrase()
             if anchor is None:
                 return None
             self._after_noun_phrase(anchor)
-            relations.append((found[0].phrase or lx.clean_spatial(self.words[start : found[1]]), anchor.node))
+            relations.append((found[1], anchor.node))
         return relations
 
     # ------------------------------------------------------------------ modifiers of a noun phrase
@@ -851,9 +898,11 @@ class _Reader:
             self.i = save
             return
         count = len(self.edges)
+        self.denying = True
         for read in (self._superlative, self._between, self._with, self._spatial):
             if read(attach) is not None:
                 break
+        self.denying = False
         self.edges[count:] = [replace(e, negated=True) for e in self.edges[count:]]
 
     def _next_attach(self, subject: QueryNode, anchor: QueryNode) -> QueryNode:
@@ -1071,15 +1120,11 @@ class _Reader:
 
     def _spatial(self, attach: QueryNode) -> tuple[QueryNode, _Repeat | None] | None:
         """A spatial relation ("not" before it is read by ``_denied``)."""
-        start = self.i
-        found = self._spatial_at(start)
+        found = self._relation_phrase_at(self.i)
         if found is None:
             return None
-        entry, end = found
-        if entry.alone is not None and self._noun_at(end, allow_one=False):
-            end = start + 1  # "on the top shelf": "top" names the shelf
+        entry, phrase, end = found
         negated = False
-        phrase = entry.phrase or lx.clean_spatial(self.words[start:end])
         save, self.i = self.i, end
         anchor = self._anchor(attach)
         if anchor is None:
@@ -1095,15 +1140,33 @@ class _Reader:
         if entry.inverse:
             self._add(anchor, phrase, attach, negated=negated)
             return attach, (attach, phrase, True)
-        if anchor.name == f"other {attach.name}" and _MIDDLE_OF.match(phrase):
-            self._add(attach, "middle", None, "superlative")  # "in the middle of the group": among its kind
-            return attach, None
+        if self.group_anchor and anchor.name == f"other {attach.name}":
+            place = _place_among_kind(phrase)
+            if place is not None:  # "in the middle of the group", "on top of the stack": among its kind
+                self._add(attach, place, None, "superlative")
+                return attach, None
+            if phrase in _MEMBER_PHRASES and not self.denying:  # "in a row of bins behind the radiator"
+                return attach, None  # one of them, there ("not in the row of tables" stays: apart from them)
         if phrase == "facing" and anchor.name in lx.FACING_DIRECTIONS:
             self.unread.append(f"'facing {anchor.name}': an orientation, which the graph cannot state")
             return attach, None
         self.last_relation = (attach, phrase)
         self._add(attach, phrase, anchor, negated=negated)
         return self._next_attach(attach, anchor), (attach, phrase, False)
+
+    def _relation_phrase_at(self, start: int) -> tuple[lx.SpatialEntry, str, int] | None:
+        """The spatial phrase at ``start``: its entry, its words as the graph keeps them, and its end.
+
+        A phrase that may stand alone keeps only its first word before a noun ("on the top shelf":
+        "top" names the shelf).
+        """
+        found = self._spatial_at(start)
+        if found is None:
+            return None
+        entry, end = found
+        if entry.alone is not None and self._noun_at(end, allow_one=False):
+            end = start + 1
+        return entry, entry.phrase or lx.clean_spatial(self.words[start:end]), end
 
     def _shared_anchor(self, attach: QueryNode) -> QueryNode | None:
         """After a phrase without an anchor, ", and <phrase> <anchor>": read that relation, return its anchor."""
@@ -1258,7 +1321,8 @@ class _Reader:
             return None
         self._after_noun_phrase(mention)
         node = mention.node
-        if node.name in lx.COLLECTIVE_NOUNS and node.name not in self.vocab.objects and subject.type == "object":
+        self.group_anchor = mention.group and subject.type == "object"
+        if self.group_anchor and node.name in lx.COLLECTIVE_NOUNS:
             return _other(QueryNode(subject.name, subject.type))  # "at the end of the row": the others of its kind
         other = self._other_than(subject, node)
         return other if other is not node else self._resolve(node)
@@ -1370,8 +1434,9 @@ class _Reader:
         superlative = superlative or skipped_superlative
         collective = [k for k in range(len(name) - 2) if self.words[name[k]] in lx.COLLECTIVE_NOUNS]
         labels = {self._name_text(name, singular) for singular in (True, False)}
+        group = self.words[name[-1]] in lx.COLLECTIVE_NOUNS and not labels & self.vocab.objects  # "the row"
         if collective and self.words[name[collective[0] + 1]] == "of" and not labels & self.vocab.objects:
-            name, count = name[collective[0] + 2 :], max(count, 2)  # "the (diagonal) row of tables": the tables
+            name, count, group = name[collective[0] + 2 :], max(count, 2), True  # "the (diagonal) row of tables"
             if len(name) > 1 and self.words[name[0]] in lx.NUMBER_WORDS:
                 count, name = max(count, lx.NUMBER_WORDS[self.words[name[0]]]), name[1:]
         if len(name) > 1 and self._abstract_verb_at(name[-1] + 1) and not self._dictionary_noun(name[-1]):
@@ -1397,6 +1462,7 @@ class _Reader:
             rank if superlative is not None else 1,
             places,
             pointed,
+            group,
         )
 
     def _place_run(self, i: int) -> int:
@@ -1768,8 +1834,18 @@ def _other(node: QueryNode) -> QueryNode:
 _POSITION_WORDS = frozenset(lx.UNARY_DIRECTIONS) | lx.PREDICATE_NON_ATTRIBUTES
 _ITS_DIRECTION = lx.compile_pattern("to|on|at|in its " + "|".join(lx.ITS_DIRECTIONS) + " hand? side?")
 _OTHER_TWO = lx.compile_pattern("the? other two|2 ones?")
-#: "in the middle of", "at the center of": said of a thing among others of its kind, the middle one.
-_MIDDLE_OF = re.compile(r"^(in|at) (the )?(very )?(middle|center|centre) of$")
+#: "in the middle of", "on top of", "at the bottom of": said of a thing among others of its kind, its place.
+_PLACE_AMONG_KIND = re.compile(r"^(in|at|on) (the )?(very )?(middle|center|centre|top|bottom) of$")
+#: Phrases that say a thing is one of a group of its kind ("in a row of chairs"), and nothing more.
+_MEMBER_PHRASES = frozenset({"in", "within", "among", "amongst", "inside", "part of", "one of"})
+
+
+def _place_among_kind(phrase: str) -> str | None:
+    """The superlative a place phrase names among the thing's own kind ("on top of" -> highest), or None."""
+    found = _PLACE_AMONG_KIND.match(phrase)
+    return lx.UNARY_DIRECTIONS[found.group(4)] if found else None
+
+
 #: Adjectives that place a thing among its kind when they come before its noun ("the upper pipe").
 _PLACE_WORDS = frozenset({"upper", "top", "bottom", "front", "back", "rear", "left", "right", "center", "centre"})
 #: Superlatives a place without an anchor names ("on the top right", "on the leftmost side").

@@ -338,6 +338,12 @@ def test_parts_and_qualities_describe_the_entity(parser: OfflineParser, text: st
         # a bare collective noun is the others of the thing's kind
         ("the stool in the middle of the group", "target @ stool; stool -- middle [superlative]"),
         ("the stool at the end of the row", "target @ stool; stool -- at the end of -- other stool"),
+        ("the plate on top of the stack", "target @ plate; plate -- highest [superlative]"),
+        ("the stool in a row of stools by the bar", "target @ stool; stool -- by -- bar"),
+        (
+            "the cup on top of the ones by the sink",
+            "target @ cup; cup -- on top of -- other cup; other cup -- by -- sink",
+        ),
     ],
 )
 def test_places_among_its_kind(parser: OfflineParser, text: str, expected: str) -> None:
@@ -371,4 +377,21 @@ def test_places_among_its_kind(parser: OfflineParser, text: str, expected: str) 
     ],
 )
 def test_the_kind_picked_from(parser: OfflineParser, text: str, expected: str) -> None:
+    check(parser, text, expected)
+
+
+@pytest.mark.parametrize(
+    "text, expected",
+    [
+        # relations first, then a copula or placement verb, then the target
+        ("To the left of the sofa is a lamp.", "target @ lamp; lamp -- left of -- sofa"),
+        ("next to the fridge sits a small bin", "target @ bin (small); bin (small) -- next to -- fridge"),
+        (
+            "Hanging on the back wall and to the right of the desk is a clock.",
+            "target @ clock; clock -- on -- back wall; clock -- right of -- desk",
+        ),
+        ("to the left of the sofa", "target @ sofa"),  # no copula: the place names the target's anchor only
+    ],
+)
+def test_the_target_named_last(parser: OfflineParser, text: str, expected: str) -> None:
     check(parser, text, expected)
