@@ -39,7 +39,7 @@ from ovsg.quoting import excerpt
 from ovsg.scorers import SCORERS, EdgePairs, MatchTable, ScoredCandidates
 from ovsg.scorers.graph_scorers import context_likelihood, likelihood
 from ovsg.scorers.match_table import negated_pairs
-from ovsg.spatial.frames import WORLD_LOOK, look_for_anchor, to_frame
+from ovsg.spatial.frames import WORLD_LOOK, look_for_anchor, look_for_anchor_or_viewer, to_frame
 from ovsg.spatial.keywords import UnknownPhraseError
 from ovsg.spatial.parts import part_distance, part_word
 from ovsg.spatial.rules import between_fraction
@@ -130,6 +130,9 @@ class Grounder:
         self.names = SceneNames(graph)
         self._read_by_feature = _read_by_feature(graph)  # (N,) whose names CLIP reads against an instance feature
         self._names_read: dict[QueryNode, tuple[np.ndarray, np.ndarray, np.ndarray]] = {}
+        #: Where a speaker without a stated viewpoint stands in the "room" frame: amid the objects.
+        objects = graph.of_type("object") if "object" in graph.types else np.arange(len(graph.nodes))
+        self._room_xy = np.median(graph.centers[objects, :2], axis=0) if len(objects) else np.zeros(2)
 
     # ----------------------------------------------------------------- public
     def ground(self, query: QueryGraph | str, top_k: int | None = None) -> list[GroundingResult]:
@@ -336,10 +339,12 @@ class Grounder:
                 f"scene {self.graph.name!r} has no {query.target.type} nodes, so the target "
                 f"{query.target.name!r} cannot be grounded (it has: {', '.join(self.graph.types)})"
             )
-        best = self.graph.nodes[nodes[int(dist.argmin())]]
+        best_index = nodes[int(dist.argmin())]
+        best = self.graph.nodes[best_index]
         encoder = self.graph.encoders.for_node_type(query.target.type)
         labels = self.graph.labels(best.type).features
-        weak = weak_match(query.target.name, best.text, float(dist.min()), encoder, labels)
+        by_feature = bool(self._read_by_feature[best_index])
+        weak = weak_match(query.target.name, best.text, float(dist.min()), encoder, labels, read_words=not by_feature)
         if weak:
             log.warning(
                 "no %s in scene %s matches %s well (closest: %s at distance %.2f; %s); the results are guesses",
@@ -527,6 +532,9 @@ class Grounder:
                 look = np.where(np.all(np.isfinite(self.graph.facing[anchor]), axis=1)[:, None], own, look)
         elif self.config.frame == "anchor":
             look = look_for_anchor(self.graph.facing[anchor])
+        elif self.config.frame == "room":
+            centres = self.graph.centers[anchor, :2]
+            look = look_for_anchor_or_viewer(self.graph.facing[anchor], self._room_xy, centres)
         else:
             look = np.broadcast_to(WORLD_LOOK, (len(anchor), 2))
         origin = self.graph.centers[anchor, :2]
@@ -626,7 +634,9 @@ class Grounder:
         return {"pose": "pose pair", "between": "position between the two", "rank": "rank among candidates"}[edge.kind]
 
 
-def weak_match(name: str, label: str, distance: float, encoder: TextEncoder, features: np.ndarray) -> str | None:
+def weak_match(
+    name: str, label: str, distance: float, encoder: TextEncoder, features: np.ndarray, read_words: bool = True
+) -> str | None:
     """Why a target name's best match (``label`` at ``distance``) is weak, or None when it is not.
 
     Three ways: nothing is close (``WEAK_MATCH_DISTANCE``); the name holds words its encoder cannot
@@ -634,12 +644,16 @@ def weak_match(name: str, label: str, distance: float, encoder: TextEncoder, fea
     a middling match (``KIND_MISMATCH_DISTANCE``) where name and label each hold a word the other
     lacks, two kinds of one thing ("drop table" and "kitchen table"). Sentence features of phrases
     that share one word sit near 0.5 whatever the other words say, so distance alone misses these.
+    The word checks compare the name with labels; ``read_words=False`` skips them for a match that
+    CLIP read from an instance feature, where the label is not what matched.
 
     Shapes:
         features: (U, D) unit rows, the distinct labels of the scene nodes of the target's type.
     """
     if distance > WEAK_MATCH_DISTANCE:
         return "nothing in the scene resembles it"
+    if not read_words:
+        return None
     words = [w for w in name.split() if w not in ("other", "another")]
     unread = [
         w

@@ -233,7 +233,9 @@ def test_what_a_later_sentence_could_not_attach_is_reported() -> None:
 
 
 ROOM = SceneVocabulary(
-    objects=frozenset({"armchair", "bookcase", "lamp", "stand", "can", "desk", "wastebasket", "waste bin", "sink"})
+    objects=frozenset(
+        {"armchair", "bookcase", "lamp", "stand", "lamp stand", "can", "desk", "wastebasket", "waste bin", "sink"}
+    )
 )
 
 
@@ -259,6 +261,9 @@ ROOM = SceneVocabulary(
         ),
         ("a u-shaped dark red and white armchair", "target @ armchair (dark red, u-shaped, white)"),
         ("the mug between the jug and lamp", "target @ mug; mug -- between -- jug & lamp"),
+        # the target named again by the first word of its name, when the scene has no such thing
+        ("the waste bin. the waste is by the sink.", "target @ waste bin; waste bin -- by -- sink"),
+        ("the lamp stand. the lamp is on it.", "target @ lamp stand; lamp -- on -- lamp stand"),
     ],
 )
 def test_names_read_against_the_scene(text: str, expected: str) -> None:
@@ -333,6 +338,12 @@ def test_parts_and_qualities_describe_the_entity(parser: OfflineParser, text: st
         # a bare collective noun is the others of the thing's kind
         ("the stool in the middle of the group", "target @ stool; stool -- middle [superlative]"),
         ("the stool at the end of the row", "target @ stool; stool -- at the end of -- other stool"),
+        ("the plate on top of the stack", "target @ plate; plate -- highest [superlative]"),
+        ("the stool in a row of stools by the bar", "target @ stool; stool -- by -- bar"),
+        (
+            "the cup on top of the ones by the sink",
+            "target @ cup; cup -- on top of -- other cup; other cup -- by -- sink",
+        ),
     ],
 )
 def test_places_among_its_kind(parser: OfflineParser, text: str, expected: str) -> None:
@@ -366,4 +377,21 @@ def test_places_among_its_kind(parser: OfflineParser, text: str, expected: str) 
     ],
 )
 def test_the_kind_picked_from(parser: OfflineParser, text: str, expected: str) -> None:
+    check(parser, text, expected)
+
+
+@pytest.mark.parametrize(
+    "text, expected",
+    [
+        # relations first, then a copula or placement verb, then the target
+        ("To the left of the sofa is a lamp.", "target @ lamp; lamp -- left of -- sofa"),
+        ("next to the fridge sits a small bin", "target @ bin (small); bin (small) -- next to -- fridge"),
+        (
+            "Hanging on the back wall and to the right of the desk is a clock.",
+            "target @ clock; clock -- on -- back wall; clock -- right of -- desk",
+        ),
+        ("to the left of the sofa", "target @ sofa"),  # no copula: the place names the target's anchor only
+    ],
+)
+def test_the_target_named_last(parser: OfflineParser, text: str, expected: str) -> None:
     check(parser, text, expected)
