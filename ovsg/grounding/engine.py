@@ -15,6 +15,7 @@ false gets the same distance 1, and far-off pairs tie instead of ranking.
 
 from __future__ import annotations
 
+import functools
 import logging
 from dataclasses import dataclass, field, replace
 from typing import Any
@@ -130,9 +131,13 @@ class Grounder:
         self.names = SceneNames(graph)
         self._read_by_feature = _read_by_feature(graph)  # (N,) whose names CLIP reads against an instance feature
         self._names_read: dict[QueryNode, tuple[np.ndarray, np.ndarray, np.ndarray]] = {}
-        #: Where a speaker without a stated viewpoint stands in the "room" frame: amid the objects.
+
+    @functools.cached_property
+    def _room_xy(self) -> np.ndarray:
+        """Where a speaker without a stated viewpoint stands in the "room" frame: amid the objects."""
+        graph = self.graph
         objects = graph.of_type("object") if "object" in graph.types else np.arange(len(graph.nodes))
-        self._room_xy = np.median(graph.centers[objects, :2], axis=0) if len(objects) else np.zeros(2)
+        return np.median(graph.centers[objects, :2], axis=0) if len(objects) else np.zeros(2)
 
     # ----------------------------------------------------------------- public
     def ground(self, query: QueryGraph | str, top_k: int | None = None) -> list[GroundingResult]:

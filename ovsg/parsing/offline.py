@@ -454,6 +454,16 @@ class _Reader:
             elif not about_target:
                 save = self.i
                 mention = self._noun_phrase()
+                named = self._named_after_copula() if mention and mention.node.name in lx.GENERIC_NOUNS else None
+                if named is not None and not self._restates_target(named):
+                    # "the highlighted object is the black office chair": what the speaker meant
+                    self.target = named.node
+                    self._after_noun_phrase(named)
+                    self._modifiers(named.node)
+                    return self._sentence_end()
+                if named is not None:
+                    self._modifiers(self.target)
+                    return self._sentence_end()
                 about_target = mention is not None and self._names_target(mention.node, merge=True)
                 if about_target:
                     assert mention is not None

@@ -374,6 +374,12 @@ def test_places_among_its_kind(parser: OfflineParser, text: str, expected: str) 
             "there is a stool by the bar. it is near that wall.",
             "target @ stool; stool -- by -- bar; stool -- near -- wall",
         ),
+        # a later "the object is the X" says what was meant
+        (
+            "there is a sofa in the den. the marked object is the grey cushion on the sofa.",
+            "target @ cushion (grey); sofa -- in -- den {region}; cushion (grey) -- on -- sofa",
+        ),
+        ("the stool. the item is the stool by the bar.", "target @ stool; stool -- by -- bar"),
     ],
 )
 def test_the_kind_picked_from(parser: OfflineParser, text: str, expected: str) -> None:
