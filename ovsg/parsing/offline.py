@@ -514,10 +514,13 @@ class _Reader:
         if mention is not None and self._restates_target(mention):
             self._modifiers(self.target)
             return True
+        head = mention.node.name.split()[-1] if mention is not None else ""
         if (
             mention is None
             or mention.node.type != "object"
             or mention.node.name in lx.GENERIC_NOUNS | lx.PART_WORDS
+            or not (head in self.object_words or head in _dictionary()[0])
+            or head in _NOT_THINGS
             or mention.node.name.split()[-1] in self.target.name.split()
             or self._names_target(mention.node, merge=True)
         ):
@@ -1856,6 +1859,8 @@ def _place_among_kind(phrase: str) -> str | None:
     return lx.UNARY_DIRECTIONS[found.group(4)] if found else None
 
 
+#: Words a noun phrase may end in that name no kind of thing ("it is the second from the right").
+_NOT_THINGS = frozenset(lx.ORDINAL_WORDS) | frozenset(lx.UNARY_DIRECTIONS) | frozenset(lx.SUPERLATIVE_WORDS)
 #: Adjectives that place a thing among its kind when they come before its noun ("the upper pipe").
 _PLACE_WORDS = frozenset({"upper", "top", "bottom", "front", "back", "rear", "left", "right", "center", "centre"})
 #: Superlatives a place without an anchor names ("on the top right", "on the leftmost side").

@@ -294,6 +294,10 @@ def test_names_read_against_the_scene(text: str, expected: str) -> None:
             "target @ lamp; sofa -- between -- lamp & lamp; lamp -- leftmost [superlative]",
         ),
         ("the stool is red. it is a small seat by the bar.", "target @ stool (red); stool (red) -- by -- bar"),
+        (
+            "this is a grey stool. it is the second from the left.",
+            "target @ stool (grey); stool (grey) -- second leftmost [superlative]",
+        ),
         ("the mug is by the sink. it is the white mug.", "target @ mug (white); mug (white) -- by -- sink"),
         # a place without an anchor, said with "your" or a superlative
         ("the vase on your left", "target @ vase; vase -- leftmost [superlative]"),
