@@ -405,3 +405,11 @@ def test_the_kind_picked_from(parser: OfflineParser, text: str, expected: str) -
 )
 def test_the_target_named_last(parser: OfflineParser, text: str, expected: str) -> None:
     check(parser, text, expected)
+
+
+def test_on_the_right_to_is_right_of(parser: OfflineParser) -> None:
+    from ovsg.spatial.keywords import base_relations_of
+
+    graph = parser.parse("the bin on the right to the sofa")
+    assert [(e.subject.name, e.object.name if e.object else None) for e in graph.edges] == [("bin", "sofa")]
+    assert base_relations_of(graph.edges[0].phrase) == base_relations_of("right of")
