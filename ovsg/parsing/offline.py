@@ -572,9 +572,12 @@ class _Reader:
         return True
 
     def _named_after_copula(self) -> _Mention | None:
-        """The noun phrase after "is a" / "is the", which names what a generic noun stood for."""
+        """The noun phrase after "is a" / "is the", which names what a generic noun stood for
+        ("the object you are looking for is a table")."""
         save = self.i
+        self.i = lx.match_pattern(_LOOKED_FOR, self.words, self.i) or self.i
         if not self._at_word(self.i, "is", "are", "'s"):
+            self.i = save
             return None
         self.i += 1
         mention = self._noun_phrase()
@@ -1362,6 +1365,12 @@ class _Reader:
                 if word in lx.QUANTITY_WORDS and (self._at_word(i + 1, "of") or self._noun_at(i + 1, False)):
                     count, i = max(count, 2), i + 1 + self._at_word(i + 1, "of")  # "lots of towels", "a few chairs"
                     continue
+                if word in lx.ORDINAL_WORDS and not self._noun_at(i + 1, allow_one=True):
+                    found = self._direction_at(i + 1)
+                    kind = self.kind or (self.kinds[-1] if self.kinds else None) or self.target
+                    if found is not None and kind is not None:  # "facing the chairs, the second from the left"
+                        self.i = found[1]
+                        return _Mention(kind, superlative=found[0], rank=lx.ORDINAL_WORDS[word])
                 if word in lx.ORDINAL_WORDS and self._noun_at(i + 1, allow_one=True):
                     rank, ordinal_at, i = lx.ORDINAL_WORDS[word], i, i + 1  # "the second chair from the left"
                     continue
@@ -1859,6 +1868,8 @@ def _place_among_kind(phrase: str) -> str | None:
     return lx.UNARY_DIRECTIONS[found.group(4)] if found else None
 
 
+#: A relative clause that says a generic noun is what is sought ("the object (that) you are looking for").
+_LOOKED_FOR = lx.compile_pattern("that|which? you|we are|'re looking|searching for|to? find?")
 #: Words a noun phrase may end in that name no kind of thing ("it is the second from the right").
 _NOT_THINGS = frozenset(lx.ORDINAL_WORDS) | frozenset(lx.UNARY_DIRECTIONS) | frozenset(lx.SUPERLATIVE_WORDS)
 #: Adjectives that place a thing among its kind when they come before its noun ("the upper pipe").

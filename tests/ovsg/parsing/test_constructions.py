@@ -43,6 +43,7 @@ def check(parser: OfflineParser, text: str, expected: str) -> None:
         ("a kettle. the white kettle is on the stove.", "target @ kettle (white); kettle (white) -- on -- stove"),
         # a generic noun names nothing: what follows the copula does
         ("the object is a green mat. it is by the door.", "target @ mat (green); mat (green) -- by -- door"),
+        ("the item you are looking for is a kettle.", "target @ kettle"),
     ],
 )
 def test_what_an_entity_is_like(parser: OfflineParser, text: str, expected: str) -> None:
@@ -301,6 +302,11 @@ def test_names_read_against_the_scene(text: str, expected: str) -> None:
         ("the mug is by the sink. it is the white mug.", "target @ mug (white); mug (white) -- by -- sink"),
         # a place without an anchor, said with "your" or a superlative
         ("the vase on your left", "target @ vase; vase -- leftmost [superlative]"),
+        # an ordinal with no noun is one of the kind in view
+        (
+            "facing the stools, pick the third from the right.",
+            "target @ stool; stool -- third rightmost [superlative]; view @ -> stool",
+        ),
         (
             "this is a grey stool. it is on the rightmost side.",
             "target @ stool (grey); stool (grey) -- rightmost [superlative]",
