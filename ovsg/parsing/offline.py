@@ -1393,6 +1393,16 @@ class _Reader:
                         found.insert(0, superlative)
                     superlative, places, i = found[0], (*places, *found[1:]), run
                     continue
+                if (
+                    word in {"furthest", "farthest", "far", "very"}
+                    and self._at_word(i + 1, *lx.ORDINAL_DIRECTIONS)
+                    and self._at_word(i + 2, "of")
+                    and self._noun_phrase_ahead(i + 3)
+                ):
+                    self.i = i + 3  # "the furthest right of the four bottles"
+                    group = self._noun_phrase()
+                    assert group is not None  # a noun phrase is ahead
+                    return _Mention(group.node, group.count, lx.ORDINAL_DIRECTIONS[self.words[i + 1]])
                 if word == "far" and self._at_word(i + 1, "left", "right"):  # "the far right table"
                     i += 1
                     continue
