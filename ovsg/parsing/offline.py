@@ -228,7 +228,9 @@ def _selection_first(tokens: list[_Tok]) -> list[_Tok]:
 
     People set the scene before they say what to pick; a selection phrase ("choose", "you want",
     "you are looking for") after a comma or a sentence end, before a noun phrase, starts the
-    description, and what came before it is read after it, as later sentences are.
+    description, and what came before it is read after it, as later sentences are. After an
+    opening "if" / "when" clause that is no viewer clause, "it is the X" starts it too, comma or
+    not ("If you are using the sinks its the paper towel dispenser on the right").
     """
     words = [t.word for t in tokens]
     opening = 1 if words and words[0] in lx.VIEW_OPENERS else 0
@@ -238,10 +240,14 @@ def _selection_first(tokens: list[_Tok]) -> list[_Tok]:
     if any(lx.match_pattern(p, words, 0) is not None for p in lx.SELECTION_CUES):
         return tokens  # "choose the box ..., choose the one in the corner": the first pick is the target
     first_end = next((k for k, w in enumerate(words) if w in _SENTENCE_END), len(words))
+    conditional = bool(words) and words[0] in lx.VIEW_OPENERS and not viewer  # "If you are using the sinks ..."
     for start in range(1, len(tokens)):
-        if words[start - 1] not in _SENTENCE_END | {","} or (viewer and start <= first_end):
+        it_is = conditional and start <= first_end and lx.match_pattern(_IT_IS, words, start)
+        if (words[start - 1] not in _SENTENCE_END | {","} and not it_is) or (viewer and start <= first_end):
             continue  # "facing the bed, choose ...": a viewer clause, which the reader reads where it stands
-        end = next((m for p in lx.SELECTION_CUES if (m := lx.match_pattern(p, words, start)) is not None), None)
+        end = it_is or next(
+            (m for p in lx.SELECTION_CUES if (m := lx.match_pattern(p, words, start)) is not None), None
+        )
         if end is None or end >= len(tokens):
             continue
         after = tokens[end]
@@ -1878,6 +1884,8 @@ def _place_among_kind(phrase: str) -> str | None:
     return lx.UNARY_DIRECTIONS[found.group(4)] if found else None
 
 
+#: "it is", "it's", "its", "this is": what names the target after a scene-setting clause.
+_IT_IS = lx.compile_pattern("it|this|its is|'s|was?")
 #: A relative clause that says a generic noun is what is sought ("the object (that) you are looking for").
 _LOOKED_FOR = lx.compile_pattern("that|which? you|we are|'re looking|searching for|to? find?")
 #: Words a noun phrase may end in that name no kind of thing ("it is the second from the right").

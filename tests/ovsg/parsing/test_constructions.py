@@ -284,6 +284,10 @@ def test_names_read_against_the_scene(text: str, expected: str) -> None:
             "target @ plant; plant -- rightmost [superlative]",
         ),
         ("choose the lamp by the sofa", "target @ lamp; lamp -- by -- sofa"),
+        (
+            "If you are washing up at the sink its the towel on the left",
+            "target @ towel; towel -- leftmost [superlative]",
+        ),
         # a viewer clause before the selection phrase ends at its comma, whatever it names
         (
             "When you enter the study through the hall, you will find the easel on your right",
