@@ -905,7 +905,7 @@ class _Reader:
         mention = self._noun_phrase() if not self._relation_ahead(self.i) else None
         if (
             mention is not None
-            and self._relation_ahead(self.i)
+            and (self._relation_ahead(self.i) or self._place_ahead(self.i))
             and (mention.node.name == attach.name or self._names_target(mention.node, merge=False))
         ):
             mention = None  # "not the pillows on the bed": the target's own kind, then the relation
@@ -921,7 +921,7 @@ class _Reader:
             return
         count = len(self.edges)
         self.denying = True
-        for read in (self._superlative, self._between, self._with, self._spatial):
+        for read in (self._superlative, self._between, self._with, self._unary_direction, self._spatial):
             if read(attach) is not None:
                 break
         self.denying = False
@@ -1175,6 +1175,11 @@ class _Reader:
         self.last_relation = (attach, phrase)
         self._add(attach, phrase, anchor, negated=negated)
         return self._next_attach(attach, anchor), (attach, phrase, False)
+
+    def _place_ahead(self, i: int) -> bool:
+        """Whether a place without an anchor starts at ``i`` ("on the left", "to your right")."""
+        j = i + 1 + self._at_word(i + 1, "the", "your", "my")
+        return self._at_word(i, "on", "in", "at", "to") and self._at_word(j, *lx.UNARY_DIRECTIONS)
 
     def _relation_phrase_at(self, start: int) -> tuple[lx.SpatialEntry, str, int] | None:
         """The spatial phrase at ``start``: its entry, its words as the graph keeps them, and its end.

@@ -306,6 +306,10 @@ def test_names_read_against_the_scene(text: str, expected: str) -> None:
         ("the mug is by the sink. it is the white mug.", "target @ mug (white); mug (white) -- by -- sink"),
         # a place without an anchor, said with "your" or a superlative
         ("the vase on your left", "target @ vase; vase -- leftmost [superlative]"),
+        (
+            "the vase on the right, not the vase to your left",
+            "target @ vase; vase -- rightmost [superlative]; vase -- !leftmost [superlative]",
+        ),
         ("the far left of the four lamps", "target @ lamp; lamp -- leftmost [superlative]"),
         ("the table with five chairs around it", "target @ table; chair -- around -- table"),
         # an ordinal with no noun is one of the kind in view
