@@ -431,6 +431,9 @@ class _Reader:
             mention = self._noun_phrase()
             if mention is not None and mention.node.name in lx.GENERIC_NOUNS:
                 mention = self._named_after_copula() or mention  # "the object is a blue pillow"
+            kind = self.kind or (self.kinds[-1] if self.kinds else None)
+            if mention is None and kind is not None and (self._relation_ahead(self.i) or self._place_ahead(self.i)):
+                mention = _Mention(kind)  # "facing the wall with bags on it, it's on the upper left": a bag
             if mention is not None:
                 self.target = mention.node
                 self._after_noun_phrase(mention)
@@ -581,7 +584,7 @@ class _Reader:
         """The noun phrase after "is a" / "is the", which names what a generic noun stood for
         ("the object you are looking for is a table")."""
         save = self.i
-        self.i = lx.match_pattern(_LOOKED_FOR, self.words, self.i) or self.i
+        self.i = self._longest(_LOOKED_FOR, self.i) or self.i
         if not self._at_word(self.i, "is", "are", "'s"):
             self.i = save
             return None
@@ -734,7 +737,9 @@ class _Reader:
             self.kinds.append(mention.node)
         while self._at_word(self.i, "with") and self._noun_phrase_ahead(self.i + 1):  # "the couches with the pillows"
             self.i += 1
-            self._noun_phrase()
+            things = self._noun_phrase()
+            if things is not None and things.count >= 2:
+                self.kinds.append(things.node)  # "facing the wall with bags on it, it's the upper left one"
         return mention.node
 
     def _group(self) -> None:
@@ -844,6 +849,10 @@ class _Reader:
                 continue
             if word in lx.POLITE or word == "one":
                 self.i += 1
+                continue
+            sought = self._longest(_LOOKED_FOR, self.i)
+            if sought is not None:  # "the recycling bin you want to pick is on the right side"
+                self.i = sought
                 continue
             if self.viewpoint is None and self._viewer_clause_at(self.i) and self._viewpoint():
                 attach, described, repeat = top, top, None  # "the window on the left, when facing the windows"
@@ -1631,6 +1640,8 @@ class _Reader:
         if word in lx.ABSTRACT_VERB_FORMS and name:  # "Luffy dislikes", whatever the tagger says
             return False
         previous = self.toks[name[-1]] if name else None
+        if name and word in lx.ORDINAL_WORDS and self._direction_at(i + 1) is not None:
+            return False  # "the toilet paper 2nd from the left": the rank, read after the name
         if word == "one":  # "the one", "the correct one": a name of its own, resolved by the reader
             return all(self.toks[k].tag == "JJ" for k in name)
         if word == "and":  # "white and blue vase"
@@ -1891,8 +1902,12 @@ def _place_among_kind(phrase: str) -> str | None:
 
 #: "it is", "it's", "its", "this is": what names the target after a scene-setting clause.
 _IT_IS = lx.compile_pattern("it|this|its is|'s|was?")
-#: A relative clause that says a generic noun is what is sought ("the object (that) you are looking for").
-_LOOKED_FOR = lx.compile_pattern("that|which? you|we are|'re looking|searching for|to? find?")
+#: A relative clause that says a noun is what is sought ("the object (that) you are looking for", "the bin
+#: you want to pick").
+_LOOKED_FOR = (
+    lx.compile_pattern("that|which? you|we are|'re looking|searching for|to? find?"),
+    lx.compile_pattern("that|which? you|we want|need|should|must to? pick|choose|select|find|get?"),
+)
 #: Words a noun phrase may end in that name no kind of thing ("it is the second from the right").
 _NOT_THINGS = frozenset(lx.ORDINAL_WORDS) | frozenset(lx.UNARY_DIRECTIONS) | frozenset(lx.SUPERLATIVE_WORDS)
 #: Adjectives that place a thing among its kind when they come before its noun ("the upper pipe").

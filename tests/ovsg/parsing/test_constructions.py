@@ -312,6 +312,17 @@ def test_names_read_against_the_scene(text: str, expected: str) -> None:
         ),
         ("the far left of the four lamps", "target @ lamp; lamp -- leftmost [superlative]"),
         ("the table with five chairs around it", "target @ table; chair -- around -- table"),
+        # the rank after the name; what is sought, said in a relative clause
+        (
+            "facing the sink it is the towel 2nd from the right",
+            "target @ towel; towel -- second rightmost [superlative]; view @ -> sink",
+        ),
+        ("the mug you want to pick is on the left.", "target @ mug; mug -- leftmost [superlative]"),
+        # facing a place with things on it, the things are what is picked
+        (
+            "Facing the shelf with vases on it, it is on the top right.",
+            "target @ vase; vase -- highest [superlative]; vase -- rightmost [superlative]; view @ -> shelf",
+        ),
         # an ordinal with no noun is one of the kind in view
         (
             "facing the stools, pick the third from the right.",
