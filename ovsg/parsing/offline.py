@@ -245,9 +245,8 @@ def _selection_first(tokens: list[_Tok]) -> list[_Tok]:
         it_is = conditional and start <= first_end and lx.match_pattern(_IT_IS, words, start)
         if (words[start - 1] not in _SENTENCE_END | {","} and not it_is) or (viewer and start <= first_end):
             continue  # "facing the bed, choose ...": a viewer clause, which the reader reads where it stands
-        end = it_is or next(
-            (m for p in lx.SELECTION_CUES if (m := lx.match_pattern(p, words, start)) is not None), None
-        )
+        ends = [m for p in lx.SELECTION_CUES if (m := lx.match_pattern(p, words, start)) is not None]
+        end = it_is or max(ends, default=None)  # the longest: "you need to select", not "you need"
         if end is None or end >= len(tokens):
             continue
         after = tokens[end]
@@ -754,8 +753,9 @@ class _Reader:
             self.i = save
             return
         self.kind = mention.node
+        self._after_noun_phrase(mention)  # "of the three lowest pillows": lowest holds for the one picked
         self.group_relations = relations
-        self.i += 1
+        self.i += self._at_word(self.i, ",")  # "of the three pillows on the couch select the middle one"
         self._skip_fillers()
 
     def _fronted_relations(self) -> list[tuple[str, QueryNode]]:
@@ -802,9 +802,13 @@ class _Reader:
         """Spatial relations and their anchors up to the next comma ("pushed against the wall under the
         window,"), the cursor left at the comma; None when anything else comes first."""
         relations: list[tuple[str, QueryNode]] = []
-        while not self._at_word(self.i, ","):
+        while not self._at_word(self.i, ",") and self._longest(lx.SELECTION_CUES, self.i) is None:
             while self._at_word(self.i, *lx.GLUE) and self._spatial_at(self.i) is None:
                 self.i += 1  # "pushed against the wall", "that are on it"
+            arranged = lx.match_pattern(_ARRANGED, self.words, self.i)
+            if arranged is not None:
+                self.i = arranged  # "side by side"
+                continue
             found = self._relation_phrase_at(self.i)
             if found is None or found[0].inverse:
                 return None
@@ -813,7 +817,8 @@ class _Reader:
             if anchor is None:
                 return None
             self._after_noun_phrase(anchor)
-            relations.append((found[1], anchor.node))
+            if not (anchor.group and anchor.node.name in lx.COLLECTIVE_NOUNS):  # "in a row": one of a group
+                relations.append((found[1], anchor.node))
         return relations
 
     # ------------------------------------------------------------------ modifiers of a noun phrase
@@ -1923,7 +1928,9 @@ _COPULAS = frozenset({"is", "are", "was", "were", "'s", "be", "am", "looks", "lo
 _ALONE = (lx.compile_pattern("all? alone|isolated|solitary"), lx.compile_pattern("by|on itself|its own?"))
 _IN_COLOUR = lx.compile_pattern("in color|colour|shade|tone")
 #: Opening of a group clause: "among the chairs,", "of all the pillows,".
-_GROUP = lx.compile_pattern("among|amongst|of|from all?")
+_GROUP = lx.compile_pattern("among|amongst|of|from|out all? of?")
+#: How a group stands, which says nothing of one of its members ("the two chairs side by side,").
+_ARRANGED = lx.compile_pattern("side by side|together")
 #: Words never read as nouns, whatever the dictionary says ("left" is also a noun).
 _CLOSED_WORDS = (
     lx.GLUE

@@ -398,6 +398,15 @@ def test_places_among_its_kind(parser: OfflineParser, text: str, expected: str) 
             "Of the three stools by the bar, it is the one closest to the door",
             "target @ stool; stool -- by -- bar; stool -- closest to [superlative] -- door",
         ),
+        # a group clause ending at a selection phrase, with its superlative
+        (
+            "Of the four tallest lamps in a row by the bed select the middle one.",
+            "target @ lamp; lamp -- tallest [superlative]; lamp -- middle [superlative]; lamp -- by -- bed",
+        ),
+        (
+            "There are three vases on the shelf, you need to select the top vase.",
+            "target @ vase; vase -- highest [superlative]; vase -- on -- shelf",
+        ),
         # "there is ... this X": the X is meant
         ("There are two bags next to this sofa.", "target @ sofa; bag -- next to -- sofa"),
         ("there is a grey stool. this stool is by the bar.", "target @ stool (grey); stool (grey) -- by -- bar"),
