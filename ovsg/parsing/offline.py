@@ -1562,7 +1562,10 @@ class _Reader:
                     None,
                 )
                 return [*kept, *range(start, j + 1)], superlative
-            if self._tag_at(j) in _RUN_ON_STOPS or word in _RUN_ON_STOP_WORDS or self._relation_ahead(j):
+            of_group = word == "of" and self.words[j - 1] in lx.COLLECTIVE_NOUNS  # "lone set of doors"
+            if not of_group and (
+                self._tag_at(j) in _RUN_ON_STOPS or word in _RUN_ON_STOP_WORDS or self._relation_ahead(j)
+            ):
                 break
             if not word[:1].isalnum() or (word in {"and", "or"} and not self._describes(j - 1)):
                 break  # "the tub and toilet", "washer/dryer": two things, not one phrase

@@ -256,6 +256,7 @@ ROOM = SceneVocabulary(
         # a phrase the tagger cut early runs on to the scene's name
         ("the blue or teal looking armchair", "target @ armchair (blue, teal)"),
         ("the far wider bookcase", "target @ bookcase; bookcase -- widest [superlative]"),
+        ("Lone pair of armchairs by the sink", "target @ armchair; armchair -- by -- sink"),
         (
             "the plastic and metal desk by the sink",
             "target @ desk (metal, plastic); desk (metal, plastic) -- by -- sink",
@@ -371,6 +372,7 @@ def test_parts_and_qualities_describe_the_entity(parser: OfflineParser, text: st
         ("the stool at the end of the row", "target @ stool; stool -- at the end of -- other stool"),
         ("the plate on top of the stack", "target @ plate; plate -- highest [superlative]"),
         ("the stool in a row of stools by the bar", "target @ stool; stool -- by -- bar"),
+        ("the stool NOT butted up against the bar", "target @ stool; stool -- !against -- bar"),
         (
             "the cup on top of the ones by the sink",
             "target @ cup; cup -- on top of -- other cup; other cup -- by -- sink",
