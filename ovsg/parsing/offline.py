@@ -240,9 +240,10 @@ def _selection_first(tokens: list[_Tok]) -> list[_Tok]:
     if any(lx.match_pattern(p, words, 0) is not None for p in lx.SELECTION_CUES):
         return tokens  # "choose the box ..., choose the one in the corner": the first pick is the target
     first_end = next((k for k, w in enumerate(words) if w in _SENTENCE_END), len(words))
-    conditional = bool(words) and words[0] in lx.VIEW_OPENERS and not viewer  # "If you are using the sinks ..."
+    # "If you are using the sinks ...", not "of the books on the counter, its ..." ("of" is also a typo of "if")
+    conditional = bool(words) and words[0] in lx.VIEW_OPENERS and (words[0] != "of" or opening > 1) and not viewer
     for start in range(1, len(tokens)):
-        it_is = conditional and start <= first_end and lx.match_pattern(_IT_IS, words, start)
+        it_is = conditional and start <= first_end and _it_is_end(words, start)
         if (words[start - 1] not in _SENTENCE_END | {","} and not it_is) or (viewer and start <= first_end):
             continue  # "facing the bed, choose ...": a viewer clause, which the reader reads where it stands
         ends = [m for p in lx.SELECTION_CUES if (m := lx.match_pattern(p, words, start)) is not None]
@@ -431,8 +432,9 @@ class _Reader:
             if mention is not None and mention.node.name in lx.GENERIC_NOUNS:
                 mention = self._named_after_copula() or mention  # "the object is a blue pillow"
             kind = self.kind or (self.kinds[-1] if self.kinds else None)
-            if mention is None and kind is not None and (self._relation_ahead(self.i) or self._place_ahead(self.i)):
-                mention = _Mention(kind)  # "facing the wall with bags on it, it's on the upper left": a bag
+            at = _it_is_end(self.words, self.i) or self.i  # "(it's) on the upper left"
+            if mention is None and kind is not None and (self._relation_ahead(at) or self._place_ahead(at)):
+                mention, self.i = _Mention(kind), at  # "facing the wall with bags on it, it's on the upper left": a bag
             if mention is not None:
                 self.target = mention.node
                 self._after_noun_phrase(mention)
@@ -711,6 +713,7 @@ class _Reader:
             return
         tail = range(self.i, comma)
         picks = self._longest(lx.SELECTION_CUES, comma + 1) is not None  # "..., choose the lamp": it starts there
+        picks = picks or (self._at_word(comma + 1, "the") and self._noun_at(comma + 2, allow_one=False))
         if not picks and any(self._is_noun(k) and self.words[k] not in lx.PART_WORDS | lx.PRONOUNS for k in tail):
             return
         self.ignored.extend(self.toks[k] for k in tail)
@@ -1909,7 +1912,15 @@ def _place_among_kind(phrase: str) -> str | None:
 
 
 #: "it is", "it's", "its", "this is": what names the target after a scene-setting clause.
-_IT_IS = lx.compile_pattern("it|this|its is|'s|was?")
+_IT_IS = (lx.compile_pattern("it|this is|'s|was"), lx.compile_pattern("its"))
+
+
+def _it_is_end(words: list[str], i: int) -> int | None:
+    """End of "it is" / "it's" / "its" / "this is" at ``i`` (not "this" alone: "this table"), or None."""
+    ends = [m for p in _IT_IS if (m := lx.match_pattern(p, words, i)) is not None]
+    return max(ends, default=None)
+
+
 #: A relative clause that says a noun is what is sought ("the object (that) you are looking for", "the bin
 #: you want to pick").
 _LOOKED_FOR = (

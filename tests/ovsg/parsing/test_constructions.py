@@ -285,6 +285,11 @@ def test_names_read_against_the_scene(text: str, expected: str) -> None:
             "target @ plant; plant -- rightmost [superlative]",
         ),
         ("choose the lamp by the sofa", "target @ lamp; lamp -- by -- sofa"),
+        # "of" opening a group is no "if"; "this stool" is no "this is"
+        (
+            "Of the two stools by the bar, this stool is closest to the door.",
+            "target @ stool; stool -- by -- bar; stool -- closest to [superlative] -- door",
+        ),
         (
             "If you are washing up at the sink its the towel on the left",
             "target @ towel; towel -- leftmost [superlative]",
@@ -323,6 +328,11 @@ def test_names_read_against_the_scene(text: str, expected: str) -> None:
         (
             "Facing the shelf with vases on it, it is on the top right.",
             "target @ vase; vase -- highest [superlative]; vase -- rightmost [superlative]; view @ -> shelf",
+        ),
+        # a viewer clause whose entity has relations of its own
+        (
+            "Facing the sofa between the lamps, the lamp on the left.",
+            "target @ lamp; lamp -- leftmost [superlative]; view @ -> sofa",
         ),
         # an ordinal with no noun is one of the kind in view
         (
