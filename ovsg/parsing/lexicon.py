@@ -234,5 +234,6 @@ PREDICATE_NON_ATTRIBUTES = _word_set("predicate_non_attributes")
 COLOUR_WORDS = _word_set("colour_words")
 #: Shades that join the colour after them into one attribute ("light brown").
 COLOUR_SHADES = _word_set("colour_shades")
-ATTRIBUTE_WORDS = COLOUR_WORDS | _word_set("size_shape_words") | _word_set("material_words")
+MATERIAL_WORDS = _word_set("material_words")
+ATTRIBUTE_WORDS = COLOUR_WORDS | _word_set("size_shape_words") | MATERIAL_WORDS
 _TABLES.close()

@@ -427,7 +427,7 @@ class _Reader:
             self._group()
             if self._inverted_opening():
                 return self._sentence_end()
-            fronted = [*self.group_relations, *self._fronted_relations()]
+            fronted = [*self.group_relations, *self._fronted_relations(), *self._place_with_kind()]
             mention = self._noun_phrase()
             if mention is not None and mention.node.name in lx.GENERIC_NOUNS:
                 mention = self._named_after_copula() or mention  # "the object is a blue pillow"
@@ -772,16 +772,57 @@ class _Reader:
             save, self.i = self.i, end
             anchor = self._noun_phrase()
             kind = self._kind_with() if anchor is not None else None
-            if anchor is None or not (self._at_word(self.i, ",") or self._longest(lx.LEADING_FILLERS, self.i)):
+            chained: list[tuple[str, QueryNode]] | None = []
+            if anchor is not None and kind is None and not self._at_word(self.i, ","):
+                chained = self._relations_to_comma()  # "by the unit to the left of the desk, the bin"
+            if anchor is None or chained is None or not self._fronted_end():
                 self.i = save
                 return fronted
             self._after_noun_phrase(anchor)
             if anchor.node.name not in lx.PART_WORDS:  # "on the side with three chairs": no entity
                 fronted.append((entry.phrase or lx.clean_spatial(self.words[save:end]), anchor.node))
+            fronted.extend(chained)
             if kind is not None:
                 self.kind, kind_relations = kind
                 fronted.extend(kind_relations)
             self._skip_fillers()
+
+    def _place_with_kind(self) -> list[tuple[str, QueryNode]]:
+        """ "The side with two monitors, the bigger one", "the wall with two pictures, it is the one on the
+        right": a place opens with the things it has, and what follows picks one of them.
+
+        The things become the kind "one" stands for, and the place (unless only a part word) their
+        anchor; nothing is read (cursor unmoved) unless a counted kind and a comma come before "one".
+        """
+        save = self.i
+        place = self._noun_phrase()
+        kind = self._kind_with() if place is not None else None
+        if place is None or kind is None or not self._at_word(self.i, ",") or not self._picks_one(self.i + 1):
+            self.i = save
+            return []
+        if not self._at_word(save + self._at_word(save, "the", "a"), *lx.NUMBER_WORDS) and not any(
+            w in lx.NUMBER_WORDS or w in {"several", "many", "some", "multiple"} for w in self.words[save : self.i]
+        ):
+            self.i = save
+            return []
+        self.i += 1
+        self._skip_fillers()
+        self.kind, relations = kind
+        if place.node.name not in lx.PART_WORDS:
+            relations = [("on" if place.node.name.split()[-1] in lx.SURFACE_WORDS else "near", place.node), *relations]
+        return relations
+
+    def _picks_one(self, i: int) -> bool:
+        """Whether the clause at ``i`` picks "one" of a kind named before it ("(it is) the larger one")."""
+        i = _it_is_end(self.words, i) or i
+        i += self._at_word(i, "the")
+        while i < len(self.toks) and self.toks[i].tag in {"JJ", "JJR", "JJS", "RB", "RBS", "RBR"}:
+            i += 1
+        return self._at_word(i, "one")
+
+    def _fronted_end(self) -> bool:
+        """Whether fronted relations end here: at a comma or a filler ("in the kitchen find the bowl")."""
+        return self._at_word(self.i, ",") or self._longest(lx.LEADING_FILLERS, self.i) is not None
 
     def _kind_with(self) -> tuple[QueryNode, list[tuple[str, QueryNode]]] | None:
         """ "(on the wall) with two pictures (hung above the bed),": the kind the description picks from.
@@ -808,7 +849,7 @@ class _Reader:
         while not self._at_word(self.i, ",") and self._longest(lx.SELECTION_CUES, self.i) is None:
             while self._at_word(self.i, *lx.GLUE) and self._spatial_at(self.i) is None:
                 self.i += 1  # "pushed against the wall", "that are on it"
-            arranged = lx.match_pattern(_ARRANGED, self.words, self.i)
+            arranged = self._longest(_ARRANGED, self.i)
             if arranged is not None:
                 self.i = arranged  # "side by side"
                 continue
@@ -857,6 +898,10 @@ class _Reader:
                 continue
             if word in lx.POLITE or word == "one":
                 self.i += 1
+                continue
+            arranged = self._longest(_ARRANGED, self.i)
+            if arranged is not None:  # "two chairs are side by side against the wall"
+                self.i = arranged
                 continue
             sought = self._longest(_LOOKED_FOR, self.i)
             if sought is not None:  # "the recycling bin you want to pick is on the right side"
@@ -1055,7 +1100,9 @@ class _Reader:
         if head in lx.ENTITY_PARTS | lx.QUALITY_NOUNS and not negated:
             # "with four legs": a part of the entity, not in the graph; "has a dark brown color", "a
             # black back", "a glass top": what the part or quality is like, the entity is like
-            self._grow(attach, [a for a in thing.node.attributes if a.split()[-1] in lx.ATTRIBUTE_WORDS])
+            # (a part's size is not the entity's: "the door with the big handle")
+            said = lx.ATTRIBUTE_WORDS if head in lx.QUALITY_NOUNS else lx.COLOUR_WORDS | lx.MATERIAL_WORDS
+            self._grow(attach, [a for a in thing.node.attributes if a.split()[-1] in said])
             return attach, None
         self._after_noun_phrase(thing)
         things = [thing.node]
@@ -1648,6 +1695,8 @@ class _Reader:
             return True  # "the stand is wood", "an aluminum can": the scene has stands and cans
         if not word[:1].isalnum() or word in lx.GLUE or word in lx.PRONOUNS or self._relation_ahead(i):
             return False
+        if name and self._longest(_ARRANGED, i) is not None:
+            return False  # "the two chairs side by side": how the group stands, not a "chairs side"
         if word in lx.ABSTRACT_VERB_FORMS and name:  # "Luffy dislikes", whatever the tagger says
             return False
         previous = self.toks[name[-1]] if name else None
@@ -1940,11 +1989,16 @@ _RUN_ON_STOP_WORDS = frozenset({"that", "which", "who", "is", "are", "was", "wer
 #: Words after which an adjective says what the entity is like ("it is brown").
 _COPULAS = frozenset({"is", "are", "was", "were", "'s", "be", "am", "looks", "look", "seems", "appears", "remains"})
 _ALONE = (lx.compile_pattern("all? alone|isolated|solitary"), lx.compile_pattern("by|on itself|its own?"))
-_IN_COLOUR = lx.compile_pattern("in color|colour|shade|tone")
+#: How an attribute is said after it ("white in color", "rectangular in shape").
+_IN_COLOUR = lx.compile_pattern("in color|colour|shade|tone|shape|pattern|texture|design|appearance|form")
 #: Opening of a group clause: "among the chairs,", "of all the pillows,".
 _GROUP = lx.compile_pattern("among|amongst|of|from|out all? of?")
 #: How a group stands, which says nothing of one of its members ("the two chairs side by side,").
-_ARRANGED = lx.compile_pattern("side by side|together")
+_ARRANGED = (
+    lx.compile_pattern("side by side|together"),
+    lx.compile_pattern("next|adjacent|close|closest to each|one other|another"),
+    lx.compile_pattern("beside|near|by|facing|across from? each|one other|another"),
+)
 #: Words never read as nouns, whatever the dictionary says ("left" is also a noun).
 _CLOSED_WORDS = (
     lx.GLUE

@@ -432,6 +432,24 @@ def test_places_among_its_kind(parser: OfflineParser, text: str, expected: str) 
             "target @ cushion (grey); sofa -- in -- den {region}; cushion (grey) -- on -- sofa",
         ),
         ("the stool. the item is the stool by the bar.", "target @ stool; stool -- by -- bar"),
+        # a place opening with the things it holds, then "the one" picked from them
+        (
+            "The shelf with three vases, the tallest one.",
+            "target @ vase; vase -- tallest [superlative]; vase -- near -- shelf",
+        ),
+        (
+            "The wall with two clocks, it is the one on the left.",
+            "target @ clock; clock -- on -- wall; clock -- leftmost [superlative]",
+        ),
+        ("The end with two stools, the smaller one", "target @ stool; stool -- smallest [superlative]"),
+        ("The shelf with the vase, near the sink", "target @ shelf; vase -- near -- shelf; shelf -- near -- sink"),
+        # how a group stands says nothing of one member
+        ("Of the two stools side by side, the one on the right", "target @ stool; stool -- rightmost [superlative]"),
+        (
+            "On the wall with two clocks next to each other, the larger one",
+            "target @ clock; clock -- largest [superlative]; clock -- on -- wall",
+        ),
+        ("Two lamps are side by side on the desk", "target @ lamp; lamp -- on -- desk"),
     ],
 )
 def test_the_kind_picked_from(parser: OfflineParser, text: str, expected: str) -> None:
@@ -449,6 +467,20 @@ def test_the_kind_picked_from(parser: OfflineParser, text: str, expected: str) -
             "target @ clock; clock -- on -- back wall; clock -- right of -- desk",
         ),
         ("to the left of the sofa", "target @ sofa"),  # no copula: the place names the target's anchor only
+        # fronted relations in a chain, up to the comma
+        (
+            "By the heater to the left of the desk, the bin behind the chair",
+            "target @ bin; bin -- by -- heater; bin -- left of -- desk; bin -- behind -- chair",
+        ),
+        # how an attribute is said after it
+        (
+            "the crates are square in shape and under the bench",
+            "target @ crate (square); crate (square) -- under -- bench",
+        ),
+        ("the rug is striped in pattern", "target @ rug (striped)"),
+        # a part's size is not the entity's, its colour is
+        ("the door with the big handle", "target @ door"),
+        ("the door with the brass handle", "target @ door (brass)"),
     ],
 )
 def test_the_target_named_last(parser: OfflineParser, text: str, expected: str) -> None:
