@@ -171,9 +171,16 @@ def read_query(text: str, vocabulary: SceneVocabulary | None = None) -> ParsedQu
     if not re.search(r"[A-Za-z]", clean):
         raise ValueError(f"the query {excerpt(text)} has no words; say what to find, e.g. 'the cup on the table'")
     vocabulary = vocabulary or SceneVocabulary()
+    asides = [m.group(0).strip() for m in _ASIDE.finditer(clean)]
+    if asides and re.search(r"[A-Za-z]", _ASIDE.sub(" ", clean)):
+        clean = _ASIDE.sub(" ", clean)  # "Lower [bottom/behind] pillow on left": the aside is not read
+    else:
+        asides = []
     tokens = _selection_first(_spelled(_tokens(clean), vocabulary))
     _check_known_words(text, tokens, vocabulary)
-    return _Reader(text, tokens, vocabulary).read()
+    reader = _Reader(text, tokens, vocabulary)
+    reader.unread.extend(f"aside '{aside}'" for aside in asides)
+    return reader.read()
 
 
 def _tokens(text: str) -> list[_Tok]:
@@ -1449,6 +1456,9 @@ class _Reader:
                 if word in lx.ORDINAL_WORDS and self._noun_at(i + 1, allow_one=True):
                     rank, ordinal_at, i = lx.ORDINAL_WORDS[word], i, i + 1  # "the second chair from the left"
                     continue
+                if word in lx.NUMBER_WORDS and self._counted_modifier(i):
+                    i += 2  # "the 3 tier bookshelf", "a 4 drawer dresser": how it is built, not how many
+                    continue
                 if word in lx.NUMBER_WORDS and not self._at_word(i + 1, "of"):
                     count, i = max(count, lx.NUMBER_WORDS[word]), i + 1
                     continue
@@ -1572,6 +1582,17 @@ class _Reader:
             group,
         )
 
+    def _counted_modifier(self, i: int) -> bool:
+        """Whether the number at ``i`` and the singular noun after it say how the thing is built ("3 tier
+        bookshelf", "the 3 level shelf", "4 drawer wall mounted dresser"), not how many there are."""
+        if lx.NUMBER_WORDS[self.words[i]] < 2 or i + 2 >= len(self.toks) or self._compound_at(i + 1) is not None:
+            return False
+        if self._tag_at(i + 1) != "NN" or self.words[i + 1] in self.scene_words | lx.ATTRIBUTE_WORDS:
+            return False
+        if self._tag_at(i + 2) in {"NNS", "NNPS"}:
+            return False  # "two bar stools": a compound noun, counted
+        return self._noun_at(i + 2, False) or self._tag_at(i + 2) in {"VBN", "VBD"}
+
     def _place_run(self, i: int) -> int:
         """End of a run of place adjectives before a noun ("upper", "top", "back right"), else ``i``.
 
@@ -1633,12 +1654,17 @@ class _Reader:
 
     def _direction_at(self, i: int) -> tuple[str, int] | None:
         """ "from the left", "to the right", "on the top": the directional superlative and where it ends."""
+        i += self._at_word(i, *_COUNTING)  # "the second one counting from the left"
         i += self._at_word(i, "in") and self._at_word(i + 1, "from")  # "the fourth chair in from the left"
         i += self._at_word(i, "from", "to", "on", "at")
         i += self._at_word(i, "the")
-        if i < len(self.words) and self.words[i] in lx.ORDINAL_DIRECTIONS:
-            return lx.ORDINAL_DIRECTIONS[self.words[i]], i + 1
-        return None
+        if i >= len(self.words) or self.words[i] not in lx.ORDINAL_DIRECTIONS:
+            return None
+        end = i + 1
+        if self._at_word(end, "to"):  # "from left to right": where the count ends adds nothing
+            far = end + 1 + self._at_word(end + 1, "the")
+            end = far + 1 if self._at_word(far, *lx.ORDINAL_DIRECTIONS) else end
+        return lx.ORDINAL_DIRECTIONS[self.words[i]], end
 
     def _ordinal(self, attach: QueryNode) -> tuple[QueryNode, _Repeat | None] | None:
         """ "(that is) second from the left", "the third one to the right": a ranked superlative."""
@@ -1693,6 +1719,14 @@ class _Reader:
             return True  # "the set of sinks" ("set" is also a placement verb)
         if word in lx.GLUE and self._glue_names_thing(i, name):
             return True  # "the stand is wood", "an aluminum can": the scene has stands and cans
+        if (
+            name
+            and tok.tag in {"VBN", "VBD"}
+            and word.endswith("ed")
+            and self._noun_like(name[-1])
+            and self._is_noun_run(i + 1)
+        ):
+            return True  # "the wall mounted shelf": a compound adjective written without its hyphen
         if not word[:1].isalnum() or word in lx.GLUE or word in lx.PRONOUNS or self._relation_ahead(i):
             return False
         if name and self._longest(_ARRANGED, i) is not None:
@@ -1700,6 +1734,8 @@ class _Reader:
         if word in lx.ABSTRACT_VERB_FORMS and name:  # "Luffy dislikes", whatever the tagger says
             return False
         previous = self.toks[name[-1]] if name else None
+        if name and word in _COUNTING and self._direction_at(i) is not None:
+            return False  # "the second stool counting from the left"
         if name and word in lx.ORDINAL_WORDS and self._direction_at(i + 1) is not None:
             return False  # "the toilet paper 2nd from the left": the rank, read after the name
         if word == "one":  # "the one", "the correct one": a name of its own, resolved by the reader
@@ -1738,6 +1774,10 @@ class _Reader:
             return False
         after = self._tag_at(i + 1)
         return after not in {"VB", "DT", "TO", "PRP", "PRP$", "RB"} and not self._at_word(i + 1, "be", "not", "you")
+
+    def _is_noun_run(self, i: int) -> bool:
+        """Whether a noun (not a determiner or a relation) is at ``i``."""
+        return i < len(self.toks) and self._is_noun(i) and self._spatial_at(i) is None
 
     def _noun_like(self, i: int) -> bool:
         return self._is_noun(i) or self._in_compound(i)
@@ -1976,6 +2016,10 @@ _LOOKED_FOR = (
     lx.compile_pattern("that|which? you|we are|'re looking|searching for|to? find?"),
     lx.compile_pattern("that|which? you|we want|need|should|must to? pick|choose|select|find|get?"),
 )
+#: Verbs that say how a rank is counted ("going from left to right").
+_COUNTING = frozenset({"counting", "going", "starting", "moving", "reading", "numbering"})
+#: A bracketed aside ("(AKA drawers)", "[brown box]"): a remark on the description, not part of it.
+_ASIDE = re.compile(r"\s*[(\[{][^()\[\]{}]*[)\]}]")
 #: Words a noun phrase may end in that name no kind of thing ("it is the second from the right").
 _NOT_THINGS = frozenset(lx.ORDINAL_WORDS) | frozenset(lx.UNARY_DIRECTIONS) | frozenset(lx.SUPERLATIVE_WORDS)
 #: Adjectives that place a thing among its kind when they come before its noun ("the upper pipe").

@@ -222,10 +222,31 @@ def test_viewpoints_and_collectives(parser: OfflineParser, text: str, expected: 
             "target @ coffee table; coffee table -- farthest from [superlative] -- table",
         ),
         ("the man in red near the door", "target @ man {agent} (red); man {agent} (red) -- near -- door"),
+        # a number and a singular noun say how a thing is built; a plural says how many
+        ("the 3 tier shelf by the sink", "target @ shelf; shelf -- by -- sink"),
+        ("the two grey stools", "target @ stool (grey)"),
+        ("the two bar stools", "target @ bar stool"),
+        # a compound adjective written without its hyphen
+        (
+            "the wall mounted mirror above the sink",
+            "target @ wall mounted mirror; wall mounted mirror -- above -- sink",
+        ),
+        # how a rank is counted
+        ("the second stool counting from the left", "target @ stool; stool -- second leftmost [superlative]"),
+        ("the first stool from left to right", "target @ stool; stool -- leftmost [superlative]"),
     ],
 )
 def test_typos_and_adjectives(parser: OfflineParser, text: str, expected: str) -> None:
     check(parser, text, expected)
+
+
+def test_a_bracketed_aside_is_reported_not_read() -> None:
+    report = read_query("the lower [bottom/behind] pillow on the left (AKA cushion)")
+    assert report.graph == parse_dsl(
+        "target @ pillow; pillow -- lowest [superlative]; pillow -- leftmost [superlative]"
+    )
+    assert report.unread == ("aside '[bottom/behind]'", "aside '(AKA cushion)'")
+    assert read_query("(the pillow)").graph == parse_dsl("target @ pillow")  # nothing but an aside: read it
 
 
 def test_what_a_later_sentence_could_not_attach_is_reported() -> None:
