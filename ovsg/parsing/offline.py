@@ -619,6 +619,11 @@ class _Reader:
 
     def _inverted(self) -> bool:
         """ "To the left of the dresser is a tree": a relation, its anchor, a copula, then the subject."""
+        assert self.target is not None
+        beside = self._beside_it(self.target)  # "on its right is a door": of the target
+        if beside is not None:
+            self._modifiers(beside[0])
+            return True
         found = self._spatial_at(self.i)
         if found is None or found[0].inverse:
             return False
@@ -631,7 +636,7 @@ class _Reader:
         else:
             mention = self._noun_phrase()
             anchor = None if mention is None else self._resolve(mention.node)
-        if anchor is None or not self._at_word(self.i, "is", "are", "sits", "stands", "sit", "stand", "lies"):
+        if anchor is None or not self._at_word(self.i, *_INVERTED_COPULAS):
             self.i = save
             return False
         self.i += 1
@@ -942,6 +947,7 @@ class _Reader:
                 or self._with(attach)
                 or self._alone(attach)
                 or self._dressed(attach)
+                or self._beside_it(attach)
                 or self._unary_direction(attach)
                 or self._spatial(attach)
                 or self._of(attach)
@@ -1119,6 +1125,10 @@ class _Reader:
             assert more is not None
             self._after_noun_phrase(more)
             things.append(more.node)
+        if self._at_word(self.i, "is", "are", "was", "were"):
+            for node in things:  # "a shelf with many books is placed against the wall": the shelf is
+                self._add(node, "in" if attach.type == "region" else "near", attach, negated=negated)
+            return attach, None
         while (
             self._at_word(self.i, *lx.GLUE, *lx.INTENSIFIERS)
             and self._spatial_at(self.i) is None
@@ -1171,6 +1181,24 @@ class _Reader:
         self.i = j
         self._grow(attach, attributes)
         return attach, None
+
+    def _beside_it(self, attach: QueryNode) -> tuple[QueryNode, _Repeat | None] | None:
+        """ "on its right is a door", "directly to the left is a couch", "in front is a window": a thing
+        beside the entity, named after a copula; later relations are of that thing."""
+        end = lx.match_pattern(_BESIDE_IT, self.words, self.i)
+        opens = self.i == 0 or self.words[self.i - 1] in {",", "and", *_SENTENCE_END}
+        if end is None or not opens or not self._at_word(end, *_INVERTED_COPULAS):
+            return None
+        save, self.i = self.i, end + 1
+        named = self._at_word(self.i, *lx.DETERMINERS, *lx.NUMBER_WORDS) or self._is_noun(self.i)
+        thing = self._noun_phrase() if named else None
+        if thing is None:
+            self.i = save
+            return None
+        direction = next(w for w in self.words[save:end] if w in lx.ITS_DIRECTIONS)
+        self._after_noun_phrase(thing)
+        self._add(thing.node, lx.ITS_DIRECTIONS[direction], attach)
+        return thing.node, None
 
     def _unary_direction(self, attach: QueryNode) -> tuple[QueryNode, _Repeat | None] | None:
         """A place with no anchor: "on the top right" (highest, rightmost), "in the middle", "on the far side".
@@ -1987,6 +2015,12 @@ def _other(node: QueryNode) -> QueryNode:
 #: Adjectives that name where a thing is, part of its name ("front door", "upper cabinet"), not attributes.
 _POSITION_WORDS = frozenset(lx.UNARY_DIRECTIONS) | lx.PREDICATE_NON_ATTRIBUTES
 _ITS_DIRECTION = lx.compile_pattern("to|on|at|in its " + "|".join(lx.ITS_DIRECTIONS) + " hand? side?")
+#: "(directly) to the left", "on its right side", "in front": a side of the entity, no anchor named.
+_BESIDE_IT = lx.compile_pattern(
+    "directly|just|immediately|right? to|on|at|in its|the? " + "|".join(lx.ITS_DIRECTIONS) + " hand? side?"
+)
+#: Verbs that put the subject after a place ("to the left of the dresser is a tree").
+_INVERTED_COPULAS = ("is", "are", "sits", "stands", "sit", "stand", "lies", "hangs")
 _OTHER_TWO = lx.compile_pattern("the? other two|2 ones?")
 #: "in the middle of", "on top of", "at the bottom of": said of a thing among others of its kind, its place.
 _PLACE_AMONG_KIND = re.compile(r"^(in|at|on) (the )?(very )?(middle|center|centre|top|bottom) of$")
@@ -2032,7 +2066,11 @@ _RUN_ON_STOPS = frozenset({"DT", "IN", "PRP", "PRP$", "WDT", "WP", "VBZ", "VBP",
 _RUN_ON_STOP_WORDS = frozenset({"that", "which", "who", "is", "are", "was", "were", "be", "has", "have", "with", "of"})
 #: Words after which an adjective says what the entity is like ("it is brown").
 _COPULAS = frozenset({"is", "are", "was", "were", "'s", "be", "am", "looks", "look", "seems", "appears", "remains"})
-_ALONE = (lx.compile_pattern("all? alone|isolated|solitary"), lx.compile_pattern("by|on itself|its own?"))
+_ALONE = (
+    lx.compile_pattern("all? alone|isolated|solitary"),
+    lx.compile_pattern("by|on itself"),
+    lx.compile_pattern("by|on its own"),  # not "on its": "on its right is a chair"
+)
 #: How an attribute is said after it ("white in color", "rectangular in shape").
 _IN_COLOUR = lx.compile_pattern("in color|colour|shade|tone|shape|pattern|texture|design|appearance|form")
 #: Opening of a group clause: "among the chairs,", "of all the pillows,".

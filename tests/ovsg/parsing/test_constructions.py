@@ -109,6 +109,23 @@ def test_places(parser: OfflineParser, text: str, expected: str) -> None:
         ("the crib that has a teddy bear standing behind it", "target @ crib; teddy bear -- behind -- crib"),
         ("the chair with four legs", "target @ chair"),
         ("the counter with a few plates on it", "target @ counter; plate -- on -- counter"),
+        # what comes after the things' copula is said of the owner
+        (
+            "a rack with many coats is placed against the wall",
+            "target @ rack; coat -- near -- rack; rack -- against -- wall",
+        ),
+        # a thing beside the entity, named after a copula: later relations are of that thing
+        (
+            "the lamp. to its left is a desk near the door",
+            "target @ lamp; desk -- left of -- lamp; desk -- near -- door",
+        ),
+        ("the stool, on its right is a bin.", "target @ stool; bin -- right of -- stool"),
+        (
+            "there is a stool by the bar. directly in front is a crate.",
+            "target @ stool; stool -- by -- bar; crate -- in front of -- stool",
+        ),
+        ("the stool on the right is red", "target @ stool (red); stool (red) -- rightmost [superlative]"),
+        ("the stool on its own", "target @ stool; other stool -- !near -- stool"),
     ],
 )
 def test_possession(parser: OfflineParser, text: str, expected: str) -> None:
