@@ -324,6 +324,8 @@ class _Reader:
         self.group_anchor = False  # the last anchor read is a group ("the row", "a stack of books")
         #: Entities named with "this": in a description that opens with "there is", the target.
         self.pointed: list[QueryNode] = []
+        #: The relation of the last "with" clause ("that has a book on it"): what ", but no lamp" denies.
+        self.last_with: str | None = None
         #: The last relation read, (subject, phrase): what ", not the window sill" denies.
         self.last_relation: tuple[QueryNode, str] | None = None
 
@@ -435,13 +437,14 @@ class _Reader:
             if self._inverted_opening():
                 return self._sentence_end()
             fronted = [*self.group_relations, *self._fronted_relations(), *self._place_with_kind()]
-            mention = self._noun_phrase()
+            mention = self._bare_direction() or self._noun_phrase()
             if mention is not None and mention.node.name in lx.GENERIC_NOUNS:
                 mention = self._named_after_copula() or mention  # "the object is a blue pillow"
             kind = self.kind or (self.kinds[-1] if self.kinds else None)
             at = _it_is_end(self.words, self.i) or self.i  # "(it's) on the upper left"
             if mention is None and kind is not None and (self._relation_ahead(at) or self._place_ahead(at)):
                 mention, self.i = _Mention(kind), at  # "facing the wall with bags on it, it's on the upper left": a bag
+
             if mention is not None:
                 self.target = mention.node
                 self._after_noun_phrase(mention)
@@ -655,7 +658,11 @@ class _Reader:
         """Drop the opening words of a command or question: "can you find", "go get me", "I think"."""
         while self.i < len(self.toks):
             end = self._longest(lx.LEADING_FILLERS, self.i)
-            if end is None and (self.words[self.i] in lx.POLITE | lx.INTENSIFIERS | {","} or self._opening_word()):
+            word = self.words[self.i]
+            side = word in {"left", "right"} and (  # "right trash can", "facing the cabinets, right"
+                self._noun_at(self.i + 1, allow_one=True) or self._clause_ends(self.i + 1)
+            )
+            if end is None and not side and (word in lx.POLITE | lx.INTENSIFIERS | {","} or self._opening_word()):
                 end = self.i + 1
             if end is None:
                 return
@@ -799,6 +806,15 @@ class _Reader:
                 fronted.extend(kind_relations)
             self._skip_fillers()
 
+    def _bare_direction(self) -> _Mention | None:
+        """ "facing the cabinets, right", "(it is) top": a direction word alone picks one of the kind named."""
+        kind = self.kind or (self.kinds[-1] if self.kinds else None)
+        at = _it_is_end(self.words, self.i) or self.i
+        if kind is None or not self._at_word(at, *lx.UNARY_DIRECTIONS) or not self._clause_ends(at + 1):
+            return None
+        self.i = at + 1
+        return _Mention(kind, superlative=lx.UNARY_DIRECTIONS[self.words[at]])
+
     def _place_with_kind(self) -> list[tuple[str, QueryNode]]:
         """ "The side with two monitors, the bigger one", "the wall with two pictures, it is the one on the
         right": a place opens with the things it has, and what follows picks one of them.
@@ -902,8 +918,9 @@ class _Reader:
                     if inverse:
                         self._add(anchor, phrase, subject)
                         attach = subject
-                    else:
-                        self._add(subject, phrase, anchor)
+                    else:  # "closest to the window and the wall": the superlative again
+                        kind = "superlative" if phrase.split()[0] in lx.ANCHORED_SUPERLATIVES else "spatial"
+                        self._add(subject, phrase, anchor, kind)
                         attach = self._next_attach(subject, anchor)
                 else:
                     attach = described
@@ -1021,13 +1038,14 @@ class _Reader:
                 self.i = end
                 self._add(self.top or attach, word, None, "superlative")
                 return attach, None
-            self.i = end
+            self.i = self._part_of_anchor_end(end)  # "closest to the foot of the bed": to the bed
             anchor = self._anchor(attach)
             if anchor is None:
                 self.unread.append(f"'{word}' compares distances, but nothing follows to measure from")
                 return attach, None
-            self._add(attach, f"{word} {lx.ANCHORED_SUPERLATIVES[word]}", anchor, "superlative")
-            return self._next_attach(attach, anchor), None
+            phrase = f"{word} {lx.ANCHORED_SUPERLATIVES[word]}"
+            self._add(attach, phrase, anchor, "superlative")
+            return self._next_attach(attach, anchor), (attach, phrase, False)
         j = self.i + (self.words[self.i] == "the")
         if (
             j < len(self.toks)
@@ -1100,6 +1118,9 @@ class _Reader:
         are negated.
         """
         denied = self._longest(lx.NEGATED_WITH_WORDS, self.i)
+        # "that has a book on it, but no lamp": "no" goes on with the last "with", negated
+        continued = denied is None and self.words[self.i] == "no" and self.last_with is not None
+        denied = self.i + 1 if continued else denied
         end = denied if denied is not None else self._longest(lx.WITH_WORDS, self.i)
         if end is None:
             return None
@@ -1139,17 +1160,20 @@ class _Reader:
         if its is not None:  # "with a gray chair to its right", "has a table on its left side"
             direction = next(w for w in self.words[self.i : its] if w in lx.ITS_DIRECTIONS)
             self.i = its
+            self.last_with = lx.ITS_DIRECTIONS[direction]
             for node in things:
-                self._add(node, lx.ITS_DIRECTIONS[direction], attach, negated=negated)
+                self._add(node, self.last_with, attach, negated=negated)
             return attach, None
         found = self._spatial_at(self.i)
         if found is None or found[0].inverse:
             # a bare "with": the thing is with the target, in it when the target is a room
+            bare = "in" if attach.type == "region" else "near"
             for node in things:
-                self._add(node, "in" if attach.type == "region" else "near", attach, negated=negated)
+                self._add(node, self.last_with if continued and self.last_with else bare, attach, negated=negated)
             return attach, None
         entry, end = found
         phrase = entry.phrase or lx.clean_spatial(self.words[self.i : end])
+        self.last_with = phrase
         self.i = end
         anchor = attach
         if self._at_pronoun():
@@ -1268,6 +1292,9 @@ class _Reader:
                 return attach, None
             if phrase in _MEMBER_PHRASES and not self.denying:  # "in a row of bins behind the radiator"
                 return attach, None  # one of them, there ("not in the row of tables" stays: apart from them)
+        if anchor.name == f"other {attach.name}" and self._at_word(end, "all") and phrase in _BEYOND_ALL:
+            self._add(self.top or attach, _BEYOND_ALL[phrase], None, "superlative")
+            return attach, None  # "the pillow above all other pillows": the highest
         if phrase == "facing" and anchor.name in lx.FACING_DIRECTIONS:
             self.unread.append(f"'facing {anchor.name}': an orientation, which the graph cannot state")
             return attach, None
@@ -1516,6 +1543,14 @@ class _Reader:
                     group = self._noun_phrase()
                     assert group is not None  # a noun phrase is ahead
                     return _Mention(group.node, group.count, lx.ORDINAL_DIRECTIONS[self.words[i + 1]])
+                of = i + 1 + self._at_word(i + 1, "hand")
+                if word in {"left", "right"} and self._at_word(of, "of") and self._noun_phrase_ahead(of + 1):
+                    save, self.i = self.i, of + 1  # "the right-hand of the two doors" (not "the left of the sofa")
+                    group = self._noun_phrase()
+                    assert group is not None  # a noun phrase is ahead
+                    if group.count > 1:
+                        return _Mention(group.node, group.count, f"{word}most")
+                    self.i = save
                 if word == "far" and self._at_word(i + 1, "left", "right"):  # "the far right table"
                     i += 1
                     continue
@@ -1745,6 +1780,8 @@ class _Reader:
         tok, word = self.toks[i], self.words[i]
         if not name and word in lx.COLLECTIVE_NOUNS and self._at_word(i + 1, "of"):
             return True  # "the set of sinks" ("set" is also a placement verb)
+        if name and tok.joined and word[:1].isalnum():
+            return True  # "side-by-side doors": a hyphenated word is one word
         if word in lx.GLUE and self._glue_names_thing(i, name):
             return True  # "the stand is wood", "an aluminum can": the scene has stands and cans
         if (
@@ -1924,10 +1961,15 @@ class _Reader:
             if end is not None and (best is None or end > best[1]):
                 best = (entry, end)
         if best is not None and best[0].phrase is None and not best[0].inverse:
-            part = lx.match_pattern(lx.PART_OF_ANCHOR, self.words, best[1])
-            if part is not None and part - best[1] >= 2 and self.words[part - 2] not in {"the", "a"}:
-                best = (best[0], part)
+            best = (best[0], self._part_of_anchor_end(best[1]))
         return best
+
+    def _part_of_anchor_end(self, i: int) -> int:
+        """Past "the far side of", "the foot of" at ``i`` (a part of the anchor named next), else ``i``."""
+        part = lx.match_pattern(lx.PART_OF_ANCHOR, self.words, i)
+        if part is not None and part - i >= 2 and self.words[part - 2] not in {"the", "a"}:
+            return part
+        return i
 
     def _relation_ahead(self, i: int) -> bool:
         """Whether a relation starts at ``i`` (which ends a name)."""
@@ -2050,6 +2092,19 @@ _LOOKED_FOR = (
     lx.compile_pattern("that|which? you|we are|'re looking|searching for|to? find?"),
     lx.compile_pattern("that|which? you|we want|need|should|must to? pick|choose|select|find|get?"),
 )
+#: A relation to all others of the entity's kind, and the superlative it amounts to.
+_BEYOND_ALL = {
+    "above": "highest",
+    "over": "highest",
+    "on top of": "highest",
+    "below": "lowest",
+    "under": "lowest",
+    "beneath": "lowest",
+    "left of": "leftmost",
+    "right of": "rightmost",
+    "in front of": "frontmost",
+    "behind": "backmost",
+}
 #: Verbs that say how a rank is counted ("going from left to right").
 _COUNTING = frozenset({"counting", "going", "starting", "moving", "reading", "numbering"})
 #: A bracketed aside ("(AKA drawers)", "[brown box]"): a remark on the description, not part of it.

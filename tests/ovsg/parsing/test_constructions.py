@@ -126,6 +126,11 @@ def test_places(parser: OfflineParser, text: str, expected: str) -> None:
         ),
         ("the stool on the right is red", "target @ stool (red); stool (red) -- rightmost [superlative]"),
         ("the stool on its own", "target @ stool; other stool -- !near -- stool"),
+        # "but no X" goes on with the last "with", negated
+        (
+            "the shelf that has a vase on it, but no clock and no lamp",
+            "target @ shelf; vase -- on -- shelf; clock -- !on -- shelf; lamp -- !on -- shelf",
+        ),
     ],
 )
 def test_possession(parser: OfflineParser, text: str, expected: str) -> None:
@@ -242,6 +247,22 @@ def test_viewpoints_and_collectives(parser: OfflineParser, text: str, expected: 
         # a number and a singular noun say how a thing is built; a plural says how many
         ("the 3 tier shelf by the sink", "target @ shelf; shelf -- by -- sink"),
         ("the two grey stools", "target @ stool (grey)"),
+        # a direction word alone picks one of the kind just named
+        ("facing the stools, right", "target @ stool; stool -- rightmost [superlative]; view @ -> stool"),
+        ("facing the stools, right stool", "target @ stool; stool -- rightmost [superlative]; view @ -> stool"),
+        (
+            "the right-hand of the two side-by-side doors",
+            "target @ side-by-side door; side-by-side door -- rightmost [superlative]",
+        ),
+        ("to the left of the sofa", "target @ sofa"),
+        # a relation to all others of its kind is a superlative; a second anchor repeats the superlative
+        ("the pillow that is above all other pillows", "target @ pillow; pillow -- highest [superlative]"),
+        (
+            "the stool closest to the bar and the door",
+            "target @ stool; stool -- closest to [superlative] -- bar; stool -- closest to [superlative] -- door",
+        ),
+        # a part of the anchor of a superlative: measured to the whole
+        ("the stool closest to the foot of the bed", "target @ stool; stool -- closest to [superlative] -- bed"),
         ("the two bar stools", "target @ bar stool"),
         # a compound adjective written without its hyphen
         (
