@@ -746,7 +746,7 @@ class _Reader:
         while self.i < len(self.words) and self.words[self.i] in lx.VIEW_PREPOSITIONS:
             self.i += 1
         mention = self._noun_phrase()
-        if mention is not None and mention.node.name in lx.PART_WORDS:
+        if mention is not None and mention.node.name.split()[-1] in lx.PART_WORDS:  # "the front parts of"
             if not self._at_word(self.i, "of"):
                 return None  # "from the side you sit on it": a side of what is faced, no entity
             self.i += 1  # "in the middle of the room": the viewer is in the room
@@ -1469,6 +1469,10 @@ class _Reader:
                 if node.key != subject.key:
                     return node
             return None
+        other = self._longest(_ANOTHER, self.i)
+        if other is not None and not self._noun_at(other, allow_one=True):
+            self.i = other  # "the desk that sits next to another": another desk
+            return _other(QueryNode(subject.name, subject.type))
         mention = self._noun_phrase()
         if mention is None:
             return None
@@ -1773,6 +1777,10 @@ class _Reader:
             if anchor is not None:
                 self._add(mention.node, f"{word} {preposition}", anchor, "superlative")
                 return
+        stand = self.viewpoint.position if self.viewpoint is not None else None
+        if stand is not None and stand.key != mention.node.key:
+            self._add(mention.node, f"{word} {preposition}", stand, "superlative")
+            return  # "standing at the table, it is the closest chair": closest to where the speaker stands
         self.unread.append(f"'{word}' compares distances, but the query names nothing to measure from")
 
     def _name_word(self, i: int, name: list[int]) -> bool:
@@ -2092,6 +2100,8 @@ _LOOKED_FOR = (
     lx.compile_pattern("that|which? you|we are|'re looking|searching for|to? find?"),
     lx.compile_pattern("that|which? you|we want|need|should|must to? pick|choose|select|find|get?"),
 )
+#: An anchor that is another of the subject's kind ("next to another", "beside the other one").
+_ANOTHER = (lx.compile_pattern("another one?"), lx.compile_pattern("the other one?"))
 #: A relation to all others of the entity's kind, and the superlative it amounts to.
 _BEYOND_ALL = {
     "above": "highest",

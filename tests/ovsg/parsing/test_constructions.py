@@ -261,6 +261,17 @@ def test_viewpoints_and_collectives(parser: OfflineParser, text: str, expected: 
             "the stool closest to the bar and the door",
             "target @ stool; stool -- closest to [superlative] -- bar; stool -- closest to [superlative] -- door",
         ),
+        # "another" alone is another of the subject's kind
+        ("the stool that sits next to another", "target @ stool; stool -- next to -- other stool"),
+        # "the closest" with nothing named to measure from: from where the speaker stands
+        (
+            "If you are standing at the bar, it is the closest stool.",
+            "target @ stool; stool -- closest to [superlative] -- bar; view @ bar",
+        ),
+        (
+            "facing the front parts of the stools, the left one",
+            "target @ stool; stool -- leftmost [superlative]; view @ -> stool",
+        ),
         # a part of the anchor of a superlative: measured to the whole
         ("the stool closest to the foot of the bed", "target @ stool; stool -- closest to [superlative] -- bed"),
         ("the two bar stools", "target @ bar stool"),
