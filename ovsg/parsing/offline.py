@@ -464,6 +464,8 @@ class _Reader:
                 self._skip_fillers()  # "it is" and "it should be" are openings too
                 while self._at_word(self.i, *lx.GLUE) and not self._relation_ahead(self.i):
                     self.i += 1  # "Placed next to the monitor."
+                if self._tag_at(self.i) in {"VBN", "VBD", "VBG"} and self._relation_ahead(self.i + 1):
+                    self.i += 1  # "Straddled by a chair.": a participle of the target, then its relation
             if inverted or self._inverted():
                 pass
             elif self._at_pronoun():
@@ -911,6 +913,10 @@ class _Reader:
                 continue
             if word in {"and", "or", "&"}:
                 self.i += 1
+                subject = self._new_clause_subject()
+                if subject is not None:  # "the door is on its left and a closet is on its right"
+                    attach, described, repeat = subject, subject, None
+                    continue
                 if repeat is not None and self._noun_phrase_ahead() and not self._agent_clause_ahead():
                     subject, phrase, inverse = repeat
                     anchor = self._anchor(subject)
@@ -964,6 +970,7 @@ class _Reader:
                 or self._with(attach)
                 or self._alone(attach)
                 or self._dressed(attach)
+                or self._its_side(attach)
                 or self._beside_it(attach)
                 or self._unary_direction(attach)
                 or self._spatial(attach)
@@ -1204,6 +1211,36 @@ class _Reader:
             return None  # "in white boxes": a relation to the boxes
         self.i = j
         self._grow(attach, attributes)
+        return attach, None
+
+    def _new_clause_subject(self) -> QueryNode | None:
+        """After "and": a noun phrase and a copula start a clause about a new thing ("and a closet is
+        on its right"); that thing, or None (cursor unmoved)."""
+        save = self.i
+        mention = self._noun_phrase() if self._at_word(self.i, "a", "an", "the") else None
+        if mention is None or mention.node.name == "one" or not self._at_word(self.i, *_INVERTED_COPULAS):
+            self.i = save
+            return None
+        self._after_noun_phrase(mention)
+        self.i += 1
+        return self._resolve(mention.node)
+
+    def _its_side(self, attach: QueryNode) -> tuple[QueryNode, _Repeat | None] | None:
+        """ "(the shelf.) the door is on its left": the thing said to be there is beside the target;
+        "at the side of the bed to its right": what the sentence is about is on the anchor's side."""
+        end = lx.match_pattern(_ITS_DIRECTION, self.words, self.i)
+        top = self.top or self.target
+        if end is None or top is None or "its" not in self.words[self.i : end]:
+            return None
+        direction = lx.ITS_DIRECTIONS[next(w for w in self.words[self.i : end] if w in lx.ITS_DIRECTIONS)]
+        said = self.i > 0 and self.words[self.i - 1] in _COPULAS
+        if said and self.target is not None and attach.key != self.target.key:
+            self._add(attach, direction, self.target)
+        elif not said and attach.key != top.key:
+            self._add(top, direction, attach)
+        else:
+            return None
+        self.i = end
         return attach, None
 
     def _beside_it(self, attach: QueryNode) -> tuple[QueryNode, _Repeat | None] | None:
@@ -2155,6 +2192,7 @@ _CLOSED_WORDS = (
     | lx.POLITE
     | frozenset(lx.ABSTRACT_VERB_FORMS)
     | {"left", "right", "up", "down", "out", "off", "me", "you", "we", "us", "not", "no", "like", "nor", "neither"}
+    | {"here", "there"}
 )
 #: Patterns other than spatial phrases that start a relation (and so end a name).
 _RELATION_STARTS = (

@@ -126,6 +126,21 @@ def test_places(parser: OfflineParser, text: str, expected: str) -> None:
         ),
         ("the stool on the right is red", "target @ stool (red); stool (red) -- rightmost [superlative]"),
         ("the stool on its own", "target @ stool; other stool -- !near -- stool"),
+        # a thing said to be on "its" side is beside the target; in a chain, the target is on the anchor's side
+        (
+            "the shelf. the door is on its left and a crate is on its right.",
+            "target @ shelf; door -- left of -- shelf; crate -- right of -- shelf",
+        ),
+        (
+            "the stool is at the side of the bar to its right.",
+            "target @ stool; stool -- beside -- bar; stool -- right of -- bar",
+        ),
+        # fastened to, hanging up: on
+        ("the shelf is attached to the wall", "target @ shelf; shelf -- on -- wall"),
+        ("a clock hanging up the wall", "target @ clock; clock -- on -- wall"),
+        # a later sentence opening with a participle of the target
+        ("it is a brown stool. straddled by a crate.", "target @ stool (brown); stool (brown) -- by -- crate"),
+        ("there's a black stool here next to the bar", "target @ stool (black); stool (black) -- next to -- bar"),
         # "but no X" goes on with the last "with", negated
         (
             "the shelf that has a vase on it, but no clock and no lamp",
