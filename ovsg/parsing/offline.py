@@ -695,6 +695,8 @@ class _Reader:
         one is"); its entities stay available as "it" and as the kind of "the one".
         """
         save = self.i
+        if self._back_to():
+            return True
         i = self.i + (self.words[self.i] in lx.VIEW_OPENERS) if self.i < len(self.words) else self.i
         while i < len(self.words) and self.words[i] in lx.VIEWER_WORDS:
             i += 1
@@ -717,6 +719,22 @@ class _Reader:
         if position is not None and facing is not None and position.key == facing.key:
             position = None  # "standing in front of the desk facing the desk": one entity, faced
         self.viewpoint = Viewpoint(position, facing)
+        self._viewpoint_tail()
+        self._skip_fillers()
+        return True
+
+    def _back_to(self) -> bool:
+        """ "If your back is against the window,", "with your back to the door": the viewer stands at the
+        entity, looking away from it (into the room)."""
+        end = lx.match_pattern(_BACK_TO, self.words, self.i)
+        if end is None:
+            return False
+        save, self.i = self.i, end
+        position = self._viewed_entity()
+        if position is None:
+            self.i = save
+            return False
+        self.viewpoint = Viewpoint(position, None)
         self._viewpoint_tail()
         self._skip_fillers()
         return True
@@ -951,7 +969,7 @@ class _Reader:
             if word in {"the", "a"} and self._at_word(self.i + 1, "one"):
                 self.i += 2
                 continue
-            if word in {"is", "'s"} and self._at_word(self.i + 1, "the") and top is self.target:
+            if word in {"is", "'s"} and self._at_word(self.i + 1, "the", "a", "an") and top is self.target:
                 save, self.i = self.i, self.i + 1
                 mention = self._noun_phrase()  # "the black chair is the third black chair next to ..."
                 if mention is not None and self._restates_target(mention):
@@ -989,6 +1007,8 @@ class _Reader:
     def _viewer_clause_at(self, i: int) -> bool:
         """ "when facing", "if you are standing at", ", facing": a viewer clause inside the description."""
         word = self.words[i]
+        if lx.match_pattern(_BACK_TO, self.words, i) is not None:
+            return True  # "..., when one's back is to the toilet"
         if word in {"when", "if", "while", "whenever"}:
             return self._at_word(i + 1, *lx.VIEWER_WORDS, *lx.FACE_VERBS, *lx.STAND_VERBS)
         return word in lx.FACE_VERBS | lx.STAND_VERBS and i > 0 and self.words[i - 1] == ","
@@ -1036,10 +1056,11 @@ class _Reader:
     # Each reads one relation at the cursor and returns (what the next relation describes, how
     # "and NP" repeats it), or None with the cursor unmoved.
     def _superlative(self, attach: QueryNode) -> tuple[QueryNode, _Repeat | None] | None:
+        turned = self.i > 0 and self.words[self.i - 1] in lx.FACE_VERBS | {"turned", "pointing", "pointed"}
         for pattern, fixed in lx.SUPERLATIVE_PHRASES:
             end = lx.match_pattern(pattern, self.words, self.i)
-            if end is None:
-                continue
+            if end is None or (turned and self.words[self.i] == "away"):
+                continue  # "facing away from the door" says how it is turned, not where
             word = fixed or next(lx.SUPERLATIVE_WORDS[w] for w in self.words[self.i : end] if w in lx.SUPERLATIVE_WORDS)
             if word not in lx.ANCHORED_SUPERLATIVES:
                 self.i = end
@@ -1332,12 +1353,30 @@ class _Reader:
         if anchor.name == f"other {attach.name}" and self._at_word(end, "all") and phrase in _BEYOND_ALL:
             self._add(self.top or attach, _BEYOND_ALL[phrase], None, "superlative")
             return attach, None  # "the pillow above all other pillows": the highest
+        same = self._same_as(anchor, end)
+        if same is not None:  # "on the same wall as the fridge": the wall the fridge is by
+            self._add(attach, phrase, anchor)
+            self._add(same, "near", anchor)
+            return attach, None
         if phrase == "facing" and anchor.name in lx.FACING_DIRECTIONS:
             self.unread.append(f"'facing {anchor.name}': an orientation, which the graph cannot state")
             return attach, None
         self.last_relation = (attach, phrase)
         self._add(attach, phrase, anchor, negated=negated)
         return self._next_attach(attach, anchor), (attach, phrase, False)
+
+    def _same_as(self, anchor: QueryNode, start: int) -> QueryNode | None:
+        """After "the same wall" (read from ``start``): the thing named by "as the fridge (is)", or None."""
+        if "same" not in self.words[start : self.i] or not self._at_word(self.i, "as"):
+            return None
+        save, self.i = self.i, self.i + 1
+        mention = self._noun_phrase()
+        if mention is None or mention.node.key == anchor.key:
+            self.i = save
+            return None
+        self._after_noun_phrase(mention)
+        self.i += self._at_word(self.i, "is", "are")
+        return mention.node
 
     def _place_ahead(self, i: int) -> bool:
         """Whether a place without an anchor starts at ``i`` ("on the left", "to your right")."""
@@ -2136,6 +2175,10 @@ def _it_is_end(words: list[str], i: int) -> int | None:
 _LOOKED_FOR = (
     lx.compile_pattern("that|which? you|we are|'re looking|searching for|to? find?"),
     lx.compile_pattern("that|which? you|we want|need|should|must to? pick|choose|select|find|get?"),
+)
+#: A viewer whose back is to an entity: "if your back is against", "with one's back to".
+_BACK_TO = lx.compile_pattern(
+    "if|when|while|with|as? your|one|my|our 's? back|backs is|are? to|against|toward|towards|facing"
 )
 #: An anchor that is another of the subject's kind ("next to another", "beside the other one").
 _ANOTHER = (lx.compile_pattern("another one?"), lx.compile_pattern("the other one?"))

@@ -141,6 +141,16 @@ def test_places(parser: OfflineParser, text: str, expected: str) -> None:
         # a later sentence opening with a participle of the target
         ("it is a brown stool. straddled by a crate.", "target @ stool (brown); stool (brown) -- by -- crate"),
         ("there's a black stool here next to the bar", "target @ stool (black); stool (black) -- next to -- bar"),
+        # the same wall as another thing: the wall that thing is by
+        (
+            "the clock on the same wall as the sink",
+            "target @ clock; clock -- on -- wall; sink -- near -- wall",
+        ),
+        # "away from" measures the farthest; "facing away from" is an orientation the graph cannot hold
+        ("the stool away from the other stools", "target @ stool; stool -- farthest from [superlative] -- other stool"),
+        ("the stool facing away from the bar", "target @ stool"),
+        # the target said again with a place word: "is an upper cabinet"
+        ("the cabinet that is an upper cabinet", "target @ cabinet; cabinet -- highest [superlative]"),
         # "but no X" goes on with the last "with", negated
         (
             "the shelf that has a vase on it, but no clock and no lamp",
@@ -282,6 +292,15 @@ def test_viewpoints_and_collectives(parser: OfflineParser, text: str, expected: 
         (
             "If you are standing at the bar, it is the closest stool.",
             "target @ stool; stool -- closest to [superlative] -- bar; view @ bar",
+        ),
+        # a back to an entity: the viewer stands there
+        (
+            "If your back is against the window, the stool on the left",
+            "target @ stool; stool -- leftmost [superlative]; view @ window",
+        ),
+        (
+            "the crate right of the bar, when one's back is to the bar",
+            "target @ crate; crate -- right of -- bar; view @ bar",
         ),
         (
             "facing the front parts of the stools, the left one",
