@@ -1316,9 +1316,15 @@ class _Reader:
         phrase = self._spatial_at(self.i)
         if phrase is not None and phrase[1] > j:
             return None  # a longer spatial phrase: "in front and to the left of"
+        beside = [w for w in self.words[self.i : j] if w in lx.ITS_DIRECTIONS]
         self.i = j
+        subject = self.top or attach
+        if self.later and self.target is not None and subject.key != self.target.key and len(found) == 1 and beside:
+            # "(the door ...) there is a chair to the left": beside the target, not the leftmost chair
+            self._add(subject, lx.ITS_DIRECTIONS[beside[-1]], self.target)
+            return attach, None
         for word in dict.fromkeys(found):
-            self._add(self.top or attach, word, None, "superlative")
+            self._add(subject, word, None, "superlative")
         return attach, None
 
     def _spatial(self, attach: QueryNode) -> tuple[QueryNode, _Repeat | None] | None:
@@ -1804,6 +1810,8 @@ class _Reader:
         if i >= len(self.words) or self.words[i] not in lx.ORDINAL_DIRECTIONS:
             return None
         end = i + 1
+        if self._at_word(end + self._at_word(end, "hand", "side", "end", "part", "corner"), "of"):
+            return None  # "the first chair on the left side of the table": a relation to the table
         if self._at_word(end, "to"):  # "from left to right": where the count ends adds nothing
             far = end + 1 + self._at_word(end + 1, "the")
             end = far + 1 if self._at_word(far, *lx.ORDINAL_DIRECTIONS) else end

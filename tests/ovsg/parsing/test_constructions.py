@@ -293,6 +293,18 @@ def test_viewpoints_and_collectives(parser: OfflineParser, text: str, expected: 
             "If you are standing at the bar, it is the closest stool.",
             "target @ stool; stool -- closest to [superlative] -- bar; view @ bar",
         ),
+        # "if viewed from": where the viewer stands
+        (
+            "the bin. if viewed from the door, it is on the left",
+            "target @ bin; bin -- leftmost [superlative]; view @ door",
+        ),
+        # a later sentence's other thing on a bare side: beside the target
+        ("the door. there is a crate to the left.", "target @ door; crate -- left of -- door"),
+        # a direction before "side of" belongs to the relation, not to a rank
+        (
+            "the first stool on the left side of the bar",
+            "target @ stool; stool -- on the left side of -- bar",
+        ),
         # a back to an entity: the viewer stands there
         (
             "If your back is against the window, the stool on the left",
