@@ -143,7 +143,6 @@ class Grounder:
     def ground(self, query: QueryGraph | str, top_k: int | None = None) -> list[GroundingResult]:
         """Ranked scene nodes for a query (a ``QueryGraph``, English, or DSL with a ``target @`` line), best first."""
         graph = read_query(query, self.graph)
-        _warn_unscored(graph)
         table = self.match_table(graph)
         scored, order = self.rank(table)
         k = top_k or self.config.top_k
@@ -492,9 +491,8 @@ class Grounder:
         keep = other != candidates[owner]
         owner, pos, other = owner[keep], pos[keep], other[keep]
         good = goodness(sup, boxes[candidates[owner]], boxes[other])
-        best = np.full(len(pool), -np.inf)
-        np.maximum.at(best, pos, good)  # the best candidate for each anchor
-        edge_dist = (best[pos] - good) / sup.scale
+        wanted = _ranked_best(good, pos, len(pool), neighbour.edge.rank)
+        edge_dist = np.abs(wanted[pos] - good) / sup.scale
         return EdgePairs(neighbour, "rank", owner, other, pool_dist[pos], edge_dist, np.full(len(owner), -1))
 
     def _nearest(self, candidates: np.ndarray, pool: np.ndarray, k: int) -> tuple[np.ndarray, np.ndarray]:
@@ -703,11 +701,20 @@ def with_ties(results: list[GroundingResult], scores: np.ndarray) -> list[Ground
     ]
 
 
-def _warn_unscored(graph: QueryGraph) -> None:
-    """Say which parts of a query graph the engine does not score yet, rather than drop them silently."""
-    for edge in graph.edges:
-        if edge.rank != 1 and edge.objects:
-            log.warning("the rank of %r is not used yet: it is grounded as the best (rank 1)", format_edge(edge))
+def _ranked_best(good: np.ndarray, group: np.ndarray, groups: int, rank: int) -> np.ndarray:
+    """The ``rank``-th best goodness in each group ("the second closest to the door": per door), or -inf
+    for an empty group; past the group's size, its worst.
+
+    Shapes: good (P,), group (P,) ints in [0, groups) -> (groups,).
+    """
+    wanted = np.full(groups, -np.inf)
+    if rank == 1:
+        np.maximum.at(wanted, group, good)
+        return wanted
+    for g in np.unique(group):
+        ordered = np.sort(good[group == g])[::-1]
+        wanted[g] = ordered[min(rank, len(ordered)) - 1]
+    return wanted
 
 
 def _rounded(x: float) -> float:

@@ -1055,7 +1055,7 @@ class _Reader:
     # ------------------------------------------------------------------ relation forms
     # Each reads one relation at the cursor and returns (what the next relation describes, how
     # "and NP" repeats it), or None with the cursor unmoved.
-    def _superlative(self, attach: QueryNode) -> tuple[QueryNode, _Repeat | None] | None:
+    def _superlative(self, attach: QueryNode, rank: int = 1) -> tuple[QueryNode, _Repeat | None] | None:
         turned = self.i > 0 and self.words[self.i - 1] in lx.FACE_VERBS | {"turned", "pointing", "pointed"}
         for pattern, fixed in lx.SUPERLATIVE_PHRASES:
             end = lx.match_pattern(pattern, self.words, self.i)
@@ -1064,15 +1064,17 @@ class _Reader:
             word = fixed or next(lx.SUPERLATIVE_WORDS[w] for w in self.words[self.i : end] if w in lx.SUPERLATIVE_WORDS)
             if word not in lx.ANCHORED_SUPERLATIVES:
                 self.i = end
-                self._add(self.top or attach, word, None, "superlative")
+                self._add(self.top or attach, word, None, "superlative", rank=rank)
                 return attach, None
+            if self._at_word(end, "one") and self._at_word(end + 1, "to", "from"):
+                end += 2  # "the second closest one to the whiteboard"
             self.i = self._part_of_anchor_end(end)  # "closest to the foot of the bed": to the bed
             anchor = self._anchor(attach)
             if anchor is None:
                 self.unread.append(f"'{word}' compares distances, but nothing follows to measure from")
                 return attach, None
             phrase = f"{word} {lx.ANCHORED_SUPERLATIVES[word]}"
-            self._add(attach, phrase, anchor, "superlative")
+            self._add(attach, phrase, anchor, "superlative", rank=rank)
             return self._next_attach(attach, anchor), (attach, phrase, False)
         j = self.i + (self.words[self.i] == "the")
         if (
@@ -1083,7 +1085,7 @@ class _Reader:
             and not self._at_word(j + 1, "than")
         ):
             self.i = j + 1 + self._at_word(j + 1, "one")
-            self._add(self.top or attach, lx.SUPERLATIVE_WORDS[self.words[j]], None, "superlative")
+            self._add(self.top or attach, lx.SUPERLATIVE_WORDS[self.words[j]], None, "superlative", rank=rank)
             return attach, None
         return None
 
@@ -1482,6 +1484,7 @@ class _Reader:
                 tag == "JJ"
                 and word not in lx.PREDICATE_NON_ATTRIBUTES
                 and word not in lx.SUPERLATIVE_WORDS
+                and word not in lx.ORDINAL_WORDS
                 and self._spatial_at(j) is None
                 and not self._at_word(j + 1, "to", "of", "from", "with", "than")  # "perpendicular to"
             )
@@ -1597,6 +1600,13 @@ class _Reader:
                 if word in lx.ORDINAL_WORDS and self._noun_at(i + 1, allow_one=True):
                     rank, ordinal_at, i = lx.ORDINAL_WORDS[word], i, i + 1  # "the second chair from the left"
                     continue
+                if (
+                    word in lx.ORDINAL_WORDS
+                    and self._at_word(i + 1, *lx.SUPERLATIVE_WORDS)
+                    and self._noun_at(i + 2, True)
+                ):
+                    rank, i = lx.ORDINAL_WORDS[word], i + 1  # "the second closest chair to the door"
+                    continue
                 if word in lx.NUMBER_WORDS and self._counted_modifier(i):
                     i += 2  # "the 3 tier bookshelf", "a 4 drawer dresser": how it is built, not how many
                     continue
@@ -1690,7 +1700,12 @@ class _Reader:
             if described:  # "the brown one" among the chairs: a chair (brown)
                 attributes, name = self._split_attributes(" ".join([*described, kind.name]))
                 node = QueryNode(name, kind.type, (*attributes, *kind.attributes))
-            return _Mention(node, superlative=superlative, places=places)
+            found = self._direction_at(self.i) if ordinal_at >= 0 else None
+            if found is not None:  # "the third one from the left"
+                superlative, self.i = found
+            elif ordinal_at >= 0 and self._at_word(self.i, "from") and self._noun_phrase_ahead(self.i + 1):
+                superlative = "closest"  # "the second one from the door"
+            return _Mention(node, superlative=superlative, places=places, rank=rank if superlative else 1)
         adjective_noun = name and not any(self._noun_like(k) for k in name) and self._dictionary_noun(name[-1])
         while name and not adjective_noun and not self._noun_like(name[-1]):
             name.pop()  # "the striped" names nothing; "bottle of" is "bottle" (but "the remote" tagged JJ is kept)
@@ -1714,6 +1729,8 @@ class _Reader:
             found = self._direction_at(self.i)
             if found is not None:  # "the second chair from the left": leftmost, rank 2
                 superlative, self.i = found
+            elif superlative is None and self._at_word(self.i, "from") and self._noun_phrase_ahead(self.i + 1):
+                superlative = "closest"  # "the second desk from the window": second closest, measured after
             elif rank != 1:  # "the second drawer of the dresser": the ordinal is part of the name
                 name, rank = [ordinal_at, *name], 1
         node = self._node(name, role)
@@ -1819,15 +1836,39 @@ class _Reader:
 
     def _ordinal(self, attach: QueryNode) -> tuple[QueryNode, _Repeat | None] | None:
         """ "(that is) second from the left", "the third one to the right": a ranked superlative."""
-        if self.words[self.i] not in lx.ORDINAL_WORDS:
+        at = self.i + (self._at_word(self.i, "the") and self._at_word(self.i + 1, *lx.ORDINAL_WORDS))  # "is the third"
+        if at >= len(self.words) or self.words[at] not in lx.ORDINAL_WORDS:
             return None
-        rank = lx.ORDINAL_WORDS[self.words[self.i]]
-        found = self._direction_at(self.i + 1 + self._at_word(self.i + 1, "one"))
-        if found is None:
+        rank = lx.ORDINAL_WORDS[self.words[at]]
+        after = at + 1 + self._at_word(at + 1, "one")
+        if after >= len(self.words):
             return None
+        found = self._direction_at(after)
+        if found is None:  # "second closest to the door", "third from the door": a rank measured from it
+            save, self.i = self.i, after + self._at_word(after, "from")
+            result = self._superlative(attach, rank) if after == self.i else self._ranked_from(attach, rank)
+            if result is None:
+                self.i = save
+            return result
         word, self.i = found
         self._add(self.top or attach, word, None, "superlative", rank=rank)
         return attach, None
+
+    def _ranks_after(self, i: int) -> bool:
+        """Whether the ordinal at ``i`` ranks by a superlative or an anchor ("second closest", "third from the bed")."""
+        j = i + 1 + self._at_word(i + 1, "one")
+        if self._at_word(j, "from"):
+            return self._direction_at(j) is None and self._noun_phrase_ahead(j + 1)
+        return self._at_word(j, *lx.SUPERLATIVE_WORDS) or self._at_word(j, "most")
+
+    def _ranked_from(self, attach: QueryNode, rank: int) -> tuple[QueryNode, _Repeat | None] | None:
+        """After "second from": the anchor the rank is counted from, as the ``rank``-th closest."""
+        self.i = self._part_of_anchor_end(self.i)  # "third from the head of the table": from the table
+        anchor = self._anchor(attach)
+        if anchor is None:
+            return None
+        self._add(attach, "closest to", anchor, "superlative", rank=rank)
+        return self._next_attach(attach, anchor), None
 
     def _after_noun_phrase(self, mention: _Mention) -> None:
         """Note the mention (for "it", and for "the one" when plural); state its owner and superlative."""
@@ -1857,9 +1898,10 @@ class _Reader:
             return
         if self._at_word(self.i, "to", "from", "of"):
             self.i += 1
+            self.i = self._part_of_anchor_end(self.i)  # "third from the head of the table"
             anchor = self._anchor(mention.node)
             if anchor is not None:
-                self._add(mention.node, f"{word} {preposition}", anchor, "superlative")
+                self._add(mention.node, f"{word} {preposition}", anchor, "superlative", rank=mention.rank)
                 return
         stand = self.viewpoint.position if self.viewpoint is not None else None
         if stand is not None and stand.key != mention.node.key:
@@ -1893,6 +1935,8 @@ class _Reader:
         previous = self.toks[name[-1]] if name else None
         if name and word in _COUNTING and self._direction_at(i) is not None:
             return False  # "the second stool counting from the left"
+        if name and word in lx.ORDINAL_WORDS and self._ranks_after(i):
+            return False  # "the chair second closest to the door", "the desk second from the window"
         if name and word in lx.ORDINAL_WORDS and self._direction_at(i + 1) is not None:
             return False  # "the toilet paper 2nd from the left": the rank, read after the name
         if word == "one":  # "the one", "the correct one": a name of its own, resolved by the reader

@@ -45,3 +45,29 @@ def test_the_middle_of_three(row):
     three = "target @ chair; chair -- middle [superlative]; chair -- near -- other chair"
     top = Grounder(row, GroundingConfig(top_k=2)).ground(three)
     assert {r.node.id for r in top} == {2, 3}  # four chairs: the two inner ones are the middle
+
+
+@pytest.fixture(scope="module")
+def hall(encoders):
+    """Four chairs west to east (ids 1-4), a door west of them (id 7)."""
+    chairs = [
+        {"id": k, "label": "chair", "box": {"center": [float(k), 1.0, 0.45], "size": [0.5, 0.5, 0.9]}}
+        for k in (1, 2, 3, 4)
+    ]
+    door = {"id": 7, "label": "door", "box": {"center": [-0.5, 1.0, 1.0], "size": [0.1, 0.9, 2.0]}}
+    doc = {"format": "ovsg-scene", "version": 1, "name": "hall", "objects": [*chairs, door]}
+    return parse_scene(doc, source="hall.json").build(encoders)
+
+
+@pytest.mark.parametrize(
+    "query, expected",
+    [
+        ("target @ chair; chair -- closest to [superlative] -- door", 1),
+        ("target @ chair; chair -- second closest to [superlative] -- door", 2),
+        ("target @ chair; chair -- third farthest from [superlative] -- door", 2),
+        ("the chair second closest to the door", 2),
+        ("the second chair from the door", 2),
+    ],
+)
+def test_ranks_measured_from_an_anchor(hall, query, expected):
+    assert Grounder(hall, GroundingConfig()).ground(query)[0].node.id == expected

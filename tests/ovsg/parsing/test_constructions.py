@@ -318,6 +318,19 @@ def test_viewpoints_and_collectives(parser: OfflineParser, text: str, expected: 
             "facing the front parts of the stools, the left one",
             "target @ stool; stool -- leftmost [superlative]; view @ -> stool",
         ),
+        # a rank measured from an anchor
+        ("the stool second closest to the bar", "target @ stool; stool -- second closest to [superlative] -- bar"),
+        ("the second closest stool to the bar", "target @ stool; stool -- second closest to [superlative] -- bar"),
+        (
+            "the stool is the second closest one to the bar",
+            "target @ stool; stool -- second closest to [superlative] -- bar",
+        ),
+        ("the second stool from the door", "target @ stool; stool -- second closest to [superlative] -- door"),
+        ("the stool is the third one from the left", "target @ stool; stool -- third leftmost [superlative]"),
+        (
+            "the crate at the 2nd shelf from the window",
+            "target @ crate; shelf -- second closest to [superlative] -- window; crate -- at -- shelf",
+        ),
         # a part of the anchor of a superlative: measured to the whole
         ("the stool closest to the foot of the bed", "target @ stool; stool -- closest to [superlative] -- bed"),
         ("the two bar stools", "target @ bar stool"),
