@@ -563,6 +563,7 @@ class _Reader:
         while self._at_word(self.i, *lx.GLUE) and self._spatial_at(self.i) is None:
             self.i += 1  # "hanging", "placed"
         relations: list[tuple[str, _Mention]] = []
+        chained: list[tuple[_Mention, str, _Mention]] = []  # "in front of the desk in front of the window"
         while True:
             found = self._relation_phrase_at(self.i)
             if found is None or found[0].inverse:
@@ -572,11 +573,14 @@ class _Reader:
             if anchor is None:
                 break
             relations.append((found[1], anchor))
+            while (further := self._chained_relation()) is not None:
+                chained.append((anchor, *further))
+                anchor = further[1]
             if not (self._at_word(self.i, "and", ",") and self._spatial_at(self.i + 1) is not None):
                 break
             self.i += 1
         self.i += self._at_word(self.i, ",")
-        if not relations or not self._at_word(self.i, "is", "are", "sits", "stands", "sit", "stand", "lies", "hangs"):
+        if not relations or not self._at_word(self.i, *_INVERTED_COPULAS):
             self.i = save
             return False
         self.i += 1
@@ -584,14 +588,28 @@ class _Reader:
         if subject is None or subject.node.name == "one":
             self.i = save
             return False
-        for _, anchor in relations:
-            self._after_noun_phrase(anchor)
+        for mention in [anchor for _, anchor in relations] + [far for *_, far in chained]:
+            self._after_noun_phrase(mention)
         self.target = subject.node
         self._after_noun_phrase(subject)
         for phrase, anchor in relations:
             self._add(subject.node, phrase, anchor.node)
+        for near, phrase, far in chained:
+            self._add(near.node, phrase, far.node)
         self._modifiers(subject.node)
         return True
+
+    def _chained_relation(self) -> tuple[str, _Mention] | None:
+        """A relation right after an anchor, and its own anchor: said of that anchor (cursor moved past)."""
+        found = self._relation_phrase_at(self.i)
+        if found is None or found[0].inverse:
+            return None
+        save, self.i = self.i, found[2]
+        anchor = self._noun_phrase()
+        if anchor is None:
+            self.i = save
+            return None
+        return found[1], anchor
 
     def _named_after_copula(self) -> _Mention | None:
         """The noun phrase after "is a" / "is the", which names what a generic noun stood for
@@ -1169,6 +1187,8 @@ class _Reader:
             self._grow(attach, [a for a in thing.node.attributes if a.split()[-1] in said])
             return attach, None
         self._after_noun_phrase(thing)
+        if not negated and self._longest(lx.WITH_WORDS, self.i) is not None:
+            self._with(thing.node)  # "a container with a blue lid": the lid is the container's
         things = [thing.node]
         while self._at_word(self.i, "and") and self._noun_phrase_ahead(self.i + 1):
             self.i += 1

@@ -109,6 +109,11 @@ def test_places(parser: OfflineParser, text: str, expected: str) -> None:
         ("the crib that has a teddy bear standing behind it", "target @ crib; teddy bear -- behind -- crib"),
         ("the chair with four legs", "target @ chair"),
         ("the counter with a few plates on it", "target @ counter; plate -- on -- counter"),
+        # a "with" inside a "with": of the thing it follows
+        (
+            "the cabinet with a box with a blue lid on it",
+            "target @ cabinet; box (blue) -- on -- cabinet",
+        ),
         # what comes after the things' copula is said of the owner
         (
             "a rack with many coats is placed against the wall",
@@ -596,6 +601,11 @@ def test_the_kind_picked_from(parser: OfflineParser, text: str, expected: str) -
             "target @ clock; clock -- on -- back wall; clock -- right of -- desk",
         ),
         ("to the left of the sofa", "target @ sofa"),  # no copula: the place names the target's anchor only
+        # a chain of places before the copula: each relation of the anchor before it
+        (
+            "in front of the desk by the window is a stool",
+            "target @ stool; stool -- in front of -- desk; desk -- by -- window",
+        ),
         # fronted relations in a chain, up to the comma
         (
             "By the heater to the left of the desk, the bin behind the chair",
