@@ -1237,8 +1237,8 @@ class _Reader:
     def _alone(self, attach: QueryNode) -> tuple[QueryNode, _Repeat | None] | None:
         """ "alone", "(the one) by itself": no other entity of its kind is near it."""
         end = self._longest(_ALONE, self.i)
-        if end is None:
-            return None
+        if end is None or self._noun_at(end, allow_one=False):
+            return None  # "by the stand alone desk": a kind of desk
         self.i = end
         self._add(_other(attach), "near", attach, negated=True)
         return attach, None
@@ -1975,13 +1975,26 @@ class _Reader:
             return False
         if self._is_noun(i):
             return True
+        if tok.tag == "RB" and word.endswith("ly") and self._modifiers_to_noun(i + 1):
+            return True  # "the brightly lit stall"
         if tok.tag not in _MODIFIER_TAGS or word in lx.SUPERLATIVE_WORDS:
             return False
         # adjectives and participles only before a noun ("striped pillow", not "the pillow striped"),
         # unless the tagger took the noun for one ("where could the remote be")
-        if self._noun_at(i + 1, False) or (tok.tag == "JJ" and self._at_word(i + 1, "one")):
+        if self._modifiers_to_noun(i + 1) or (tok.tag == "JJ" and self._at_word(i + 1, "one")):
             return True
         return tok.tag == "JJ" and not any(self._noun_like(k) for k in name) and self._dictionary_noun(i)
+
+    def _modifiers_to_noun(self, i: int) -> bool:
+        """Whether a noun is at ``i``, after at most two more modifiers ("big swirly pink art")."""
+        for j in range(i, min(i + 3, len(self.toks))):
+            if self._noun_at(j, False):
+                return True
+            word, tag = self.words[j], self.toks[j].tag
+            ly = tag == "RB" and word.endswith("ly")  # "swirly", tagged as an adverb
+            if not (tag in _MODIFIER_TAGS or ly) or word in lx.SUPERLATIVE_WORDS or self._relation_ahead(j):
+                return False
+        return False
 
     def _glue_names_thing(self, i: int, name: list[int]) -> bool:
         """Whether a word that usually glues a clause ("stand", "can", "set") is here a noun the scene
@@ -2038,6 +2051,11 @@ class _Reader:
             and self.words[k] in _adjectives()  # "laundry hamper": a noun the tagger calls JJ
             and self.words[k] not in _POSITION_WORDS
             and self.words[k] not in lx.ORDINAL_WORDS
+        ) | frozenset(  # "big swirly pink art", "brightly lit stall": the "-ly" words and what they modify
+            self.words[k]
+            for j, k in enumerate(name)
+            if (self.toks[k].tag == "RB" and self.words[k].endswith("ly"))
+            or (j and self.toks[k].tag == "VBN" and self.toks[name[j - 1]].tag == "RB")
         )
         attributes, text = self._split_attributes(text, adjectives)
         return QueryNode(text, self._type_of(text, [self.toks[k] for k in name], role), attributes)
