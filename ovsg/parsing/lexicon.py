@@ -222,6 +222,8 @@ ITS_DIRECTIONS: dict[str, str] = _TABLES.take("its_directions", dict[str, str])
 ENTITY_PARTS = _word_set("entity_parts")
 #: Nouns that name what a thing is like ("has a dark brown color"): their attributes are the thing's.
 QUALITY_NOUNS = _word_set("quality_nouns")
+#: Parts too small to say what colour the whole is ("a brown desk with black legs" is a brown desk).
+MINOR_PARTS = _word_set("minor_parts")
 #: What "facing" may name that is an orientation, not an entity ("facing the right", "facing forward").
 FACING_DIRECTIONS = _word_set("facing_directions")
 #: Words that name no kind ("the object is a blue pillow"): the noun phrase after a copula names it.

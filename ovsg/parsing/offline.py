@@ -454,6 +454,7 @@ class _Reader:
         else:
             # a later sentence about the target: "It might be in the kitchen.", "They are in the drawer."
             self.later = True
+            opening = self.i
             # "When standing in the room looking at the shoes, they are ...": the target follows
             viewed = self.viewpoint is None and self._viewer_clause_at(self.i) and self._viewpoint()
             if self._renamed_target():
@@ -486,11 +487,15 @@ class _Reader:
                 if named is not None:
                     self._modifiers(self.target)
                     return self._sentence_end()
-                about_target = mention is not None and self._names_target(mention.node, merge=True)
+                # "there is a chair to the left": another one, brought in, not the target named again
+                introduced = "there" in self.words[opening:save] and self._at_word(save, "a", "an", "another")
+                about_target = mention is not None and not introduced and self._names_target(mention.node, merge=True)
                 if about_target:
                     assert mention is not None
                     self._grow(self.target, mention.node.attributes)
                 elif mention is not None:
+                    if introduced and self._names_target(mention.node, merge=True):
+                        mention = replace(mention, node=_other(mention.node))  # another chair
                     self._new_subject(mention)
                 else:
                     self.i = save
@@ -1182,9 +1187,14 @@ class _Reader:
         if head in lx.ENTITY_PARTS | lx.QUALITY_NOUNS and not negated:
             # "with four legs": a part of the entity, not in the graph; "has a dark brown color", "a
             # black back", "a glass top": what the part or quality is like, the entity is like
-            # (a part's size is not the entity's: "the door with the big handle")
-            said = lx.ATTRIBUTE_WORDS if head in lx.QUALITY_NOUNS else lx.COLOUR_WORDS | lx.MATERIAL_WORDS
-            self._grow(attach, [a for a in thing.node.attributes if a.split()[-1] in said])
+            self._grow_by_part(attach, thing.node)
+            while self._at_word(self.i, "and") and self._noun_phrase_ahead(self.i + 1):
+                save, self.i = self.i, self.i + 1
+                more = self._noun_phrase()  # "a silver body and a black screen"
+                if more is None or more.node.name.split()[-1] not in lx.ENTITY_PARTS | lx.QUALITY_NOUNS:
+                    self.i = save
+                    break
+                self._grow_by_part(attach, more.node)
             return attach, None
         self._after_noun_phrase(thing)
         if not negated and self._longest(lx.WITH_WORDS, self.i) is not None:
@@ -1213,6 +1223,8 @@ class _Reader:
             self.last_with = lx.ITS_DIRECTIONS[direction]
             for node in things:
                 self._add(node, self.last_with, attach, negated=negated)
+            if not negated and self._longest(lx.WITH_WORDS, self.i) is not None:
+                self._with(things[-1])  # "a table to its right with a plant on it": the plant is on the table
             return attach, None
         found = self._spatial_at(self.i)
         if found is None or found[0].inverse:
@@ -1233,6 +1245,14 @@ class _Reader:
         for node in things:
             self._add(node, phrase, anchor, negated=negated)
         return attach, None
+
+    def _grow_by_part(self, attach: QueryNode, part: QueryNode) -> None:
+        """What a part or quality is like, the entity is like ("a black back", "a dark brown color"),
+        but for a part's size ("the door with the big handle") and the colour of a minor part."""
+        head = part.name.split()[-1]
+        said = lx.ATTRIBUTE_WORDS if head in lx.QUALITY_NOUNS else lx.COLOUR_WORDS | lx.MATERIAL_WORDS
+        said = frozenset() if head in lx.MINOR_PARTS else said
+        self._grow(attach, [a for a in part.attributes if a.split()[-1] in said])
 
     def _alone(self, attach: QueryNode) -> tuple[QueryNode, _Repeat | None] | None:
         """ "alone", "(the one) by itself": no other entity of its kind is near it."""
@@ -1581,6 +1601,9 @@ class _Reader:
         mention = self._noun_phrase()
         if mention is None:
             return None
+        if mention.superlative is not None and mention.node.name == subject.name:
+            # "left of a smaller shelf": the other shelf is the smaller, not the one described
+            mention = replace(mention, node=self._other_than(subject, mention.node) or mention.node)
         self._after_noun_phrase(mention)
         node = mention.node
         self.group_anchor = mention.group and subject.type == "object"
@@ -1607,6 +1630,9 @@ class _Reader:
                     continue
                 if word in lx.SUBJECTIVE_WORDS and self._noun_at(i + 1, allow_one=True):
                     i += 1  # "the correct bin", "the main table"
+                    continue
+                if word in _DEGREE_WORDS and self._tag_at(i + 1) in {"JJ", "JJR", "VBN"}:
+                    i += 1  # "the very large table"
                     continue
                 if word in lx.QUANTITY_WORDS and (self._at_word(i + 1, "of") or self._noun_at(i + 1, False)):
                     count, i = max(count, 2), i + 1 + self._at_word(i + 1, "of")  # "lots of towels", "a few chairs"
@@ -2285,6 +2311,8 @@ _BEYOND_ALL = {
     "in front of": "frontmost",
     "behind": "backmost",
 }
+#: Words of degree before an adjective in a noun phrase ("a very large table", "the really tall lamp").
+_DEGREE_WORDS = frozenset({"very", "really", "quite", "extremely", "super", "fairly", "rather", "somewhat", "pretty"})
 #: Verbs that say how a rank is counted ("going from left to right").
 _COUNTING = frozenset({"counting", "going", "starting", "moving", "reading", "numbering"})
 #: A bracketed aside ("(AKA drawers)", "[brown box]"): a remark on the description, not part of it.

@@ -156,6 +156,16 @@ def test_places(parser: OfflineParser, text: str, expected: str) -> None:
         ("the stool facing away from the bar", "target @ stool"),
         # the target said again with a place word: "is an upper cabinet"
         ("the cabinet that is an upper cabinet", "target @ cabinet; cabinet -- highest [superlative]"),
+        # "there is a X" in a later sentence brings in another one; a comparative anchor is that other one
+        (
+            "the office chair. there is a chair to the left.",
+            "target @ office chair; other chair -- left of -- office chair",
+        ),
+        (
+            "the shelf is left of a smaller shelf",
+            "target @ shelf; other shelf -- smallest [superlative]; shelf -- left of -- other shelf",
+        ),
+        ("the very large table", "target @ table (large)"),
         # "but no X" goes on with the last "with", negated
         (
             "the shelf that has a vase on it, but no clock and no lamp",
@@ -623,7 +633,9 @@ def test_the_kind_picked_from(parser: OfflineParser, text: str, expected: str) -
         ("the rug is striped in pattern", "target @ rug (striped)"),
         # a part's size is not the entity's, its colour is
         ("the door with the big handle", "target @ door"),
-        ("the door with the brass handle", "target @ door (brass)"),
+        ("the stool with the brass seat", "target @ stool (brass)"),
+        ("the door with the brass handle", "target @ door"),  # a minor part's colour or material is its own
+        ("the laptop has a silver body and a black screen", "target @ laptop (black, silver)"),
     ],
 )
 def test_the_target_named_last(parser: OfflineParser, text: str, expected: str) -> None:
