@@ -1721,11 +1721,19 @@ class _Reader:
             if (
                 word == ","
                 and name
-                and self._tag_at(name[-1]) == "JJ"
-                and not any(self._noun_like(k) for k in name)
+                and all(self._tag_at(k) == "JJ" or self.words[k] in lx.ATTRIBUTE_WORDS for k in name)
+                and not any(self._noun_like(k) and self.words[k] not in lx.ATTRIBUTE_WORDS for k in name)
                 and (self._tag_at(i + 1) == "JJ" or self._noun_at(i + 1, allow_one=True))
             ):
                 i += 1  # "the small, rainbow towel"
+                continue
+            if (
+                word in lx.SURFACE_WORDS
+                and self._at_word(i + 1, "to")
+                and self._at_word(i + 2, *lx.SURFACE_WORDS)
+                and self._noun_at(i + 3, allow_one=False)
+            ):
+                i += 3  # "tan, floor to ceiling curtains": how far they reach
                 continue
             compound = self._compound_at(i)
             if compound is not None and not (name and self._starts_new_entity(i, name)):

@@ -166,6 +166,12 @@ def test_places(parser: OfflineParser, text: str, expected: str) -> None:
             "target @ shelf; other shelf -- smallest [superlative]; shelf -- left of -- other shelf",
         ),
         ("the very large table", "target @ table (large)"),
+        # "these are": an opening like "this is"; "covering": by it; "floor to ceiling": how far it reaches
+        ("these are grey crates. they are facing a bench.", "target @ crate (grey); crate (grey) -- facing -- bench"),
+        (
+            "the grey, floor to ceiling curtains covering the window",
+            "target @ curtain (grey); curtain (grey) -- near -- window",
+        ),
         # "but no X" goes on with the last "with", negated
         (
             "the shelf that has a vase on it, but no clock and no lamp",
