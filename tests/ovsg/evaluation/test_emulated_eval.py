@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import logging
 
 import pytest
 
@@ -17,14 +16,7 @@ needs_data = pytest.mark.skipif(
 )
 
 
-@pytest.fixture(autouse=True)
-def _log_levels_restored():
-    """An in-process run mutes the ovsg loggers for its lifetime (emulated._Worker); later tests need them."""
-    names = ("ovsg.parsing", "ovsg.encoders", "ovsg.grounding", "ovsg.query")
-    levels = {name: logging.getLogger(name).level for name in names}
-    yield
-    for name, level in levels.items():
-        logging.getLogger(name).setLevel(level)
+pytestmark = pytest.mark.usefixtures("log_levels_restored")  # an in-process run mutes the ovsg loggers
 
 
 def _args(*argv: str) -> argparse.Namespace:

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import logging
 import operator
 from functools import partial
 
@@ -127,18 +126,8 @@ def test_referit3d_with_two_workers_matches_one(tmp_path, capsys):
     assert len({json.loads(line)["scan_id"] for line in lines[0]}) > 2  # several scenes, so both workers had some
 
 
-@pytest.fixture
-def _log_levels_restored():
-    """An in-process emulated run mutes the ovsg loggers for its lifetime (emulated._Worker)."""
-    names = ("ovsg.parsing", "ovsg.encoders", "ovsg.grounding", "ovsg.query")
-    levels = {name: logging.getLogger(name).level for name in names}
-    yield
-    for name, level in levels.items():
-        logging.getLogger(name).setLevel(level)
-
-
 @needs_data
-@pytest.mark.usefixtures("_log_levels_restored")
+@pytest.mark.usefixtures("log_levels_restored")
 def test_emulated_with_two_workers_matches_one(tmp_path, capsys):
     parser = argparse.ArgumentParser()
     emulated.add_arguments(parser)
