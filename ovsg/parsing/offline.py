@@ -172,8 +172,9 @@ def read_query(text: str, vocabulary: SceneVocabulary | None = None) -> ParsedQu
         raise ValueError(f"the query {excerpt(text)} has no words; say what to find, e.g. 'the cup on the table'")
     vocabulary = vocabulary or SceneVocabulary()
     asides = [m.group(0).strip() for m in _ASIDE.finditer(clean)]
-    if asides and re.search(r"[A-Za-z]", _ASIDE.sub(" ", clean)):
-        clean = _ASIDE.sub(" ", clean)  # "Lower [bottom/behind] pillow on left": the aside is not read
+    without = _ASIDE.sub(" ", clean)
+    if asides and re.search(r"[A-Za-z]", without):
+        clean = without  # "Lower [bottom/behind] pillow on left": the aside is not read
     else:
         asides = []
     tokens = _selection_first(_spelled(_tokens(clean), vocabulary))
@@ -444,7 +445,6 @@ class _Reader:
             at = _it_is_end(self.words, self.i) or self.i  # "(it's) on the upper left"
             if mention is None and kind is not None and (self._relation_ahead(at) or self._place_ahead(at)):
                 mention, self.i = _Mention(kind), at  # "facing the wall with bags on it, it's on the upper left": a bag
-
             if mention is not None:
                 self.target = mention.node
                 self._after_noun_phrase(mention)
@@ -871,7 +871,7 @@ class _Reader:
         if place is None or kind is None or not self._at_word(self.i, ",") or not self._picks_one(self.i + 1):
             self.i = save
             return []
-        if not self._at_word(save + self._at_word(save, "the", "a"), *lx.NUMBER_WORDS) and not any(
+        if not any(
             w in lx.NUMBER_WORDS or w in {"several", "many", "some", "multiple"} for w in self.words[save : self.i]
         ):
             self.i = save
@@ -1218,9 +1218,8 @@ class _Reader:
             self.i += 1  # "a mirror mounted on top", "three chairs directly behind it"
         its = lx.match_pattern(_ITS_DIRECTION, self.words, self.i)
         if its is not None:  # "with a gray chair to its right", "has a table on its left side"
-            direction = next(w for w in self.words[self.i : its] if w in lx.ITS_DIRECTIONS)
+            self.last_with = self._side_named(self.i, its)
             self.i = its
-            self.last_with = lx.ITS_DIRECTIONS[direction]
             for node in things:
                 self._add(node, self.last_with, attach, negated=negated)
             if not negated and self._longest(lx.WITH_WORDS, self.i) is not None:
@@ -1295,7 +1294,7 @@ class _Reader:
         top = self.top or self.target
         if end is None or top is None or "its" not in self.words[self.i : end]:
             return None
-        direction = lx.ITS_DIRECTIONS[next(w for w in self.words[self.i : end] if w in lx.ITS_DIRECTIONS)]
+        direction = self._side_named(self.i, end)
         said = self.i > 0 and self.words[self.i - 1] in _COPULAS
         if said and self.target is not None and attach.key != self.target.key:
             self._add(attach, direction, self.target)
@@ -1305,6 +1304,10 @@ class _Reader:
             return None
         self.i = end
         return attach, None
+
+    def _side_named(self, start: int, end: int) -> str:
+        """The relation a side word in ``words[start:end]`` names ("to its right": "right of")."""
+        return lx.ITS_DIRECTIONS[next(w for w in self.words[start:end] if w in lx.ITS_DIRECTIONS)]
 
     def _beside_it(self, attach: QueryNode) -> tuple[QueryNode, _Repeat | None] | None:
         """ "on its right is a door", "directly to the left is a couch", "in front is a window": a thing
@@ -1319,9 +1322,8 @@ class _Reader:
         if thing is None:
             self.i = save
             return None
-        direction = next(w for w in self.words[save:end] if w in lx.ITS_DIRECTIONS)
         self._after_noun_phrase(thing)
-        self._add(thing.node, lx.ITS_DIRECTIONS[direction], attach)
+        self._add(thing.node, self._side_named(save, end), attach)
         return thing.node, None
 
     def _unary_direction(self, attach: QueryNode) -> tuple[QueryNode, _Repeat | None] | None:
@@ -1977,7 +1979,7 @@ class _Reader:
             and tok.tag in {"VBN", "VBD"}
             and word.endswith("ed")
             and self._noun_like(name[-1])
-            and self._is_noun_run(i + 1)
+            and self._plain_noun_at(i + 1)
         ):
             return True  # "the wall mounted shelf": a compound adjective written without its hyphen
         if not word[:1].isalnum() or word in lx.GLUE or word in lx.PRONOUNS or self._relation_ahead(i):
@@ -2043,7 +2045,7 @@ class _Reader:
         after = self._tag_at(i + 1)
         return after not in {"VB", "DT", "TO", "PRP", "PRP$", "RB"} and not self._at_word(i + 1, "be", "not", "you")
 
-    def _is_noun_run(self, i: int) -> bool:
+    def _plain_noun_at(self, i: int) -> bool:
         """Whether a noun (not a determiner or a relation) is at ``i``."""
         return i < len(self.toks) and self._is_noun(i) and self._spatial_at(i) is None
 
