@@ -478,7 +478,7 @@ class Grounder:
                 raise GroundingError(f"the superlative {neighbour.edge.phrase!r} takes no reference entity")
             good = goodness(sup, boxes[candidates], look=look)
             # rank r ("second from the left"): the r-th best measure is the one to match
-            wanted = np.sort(good)[::-1][min(neighbour.edge.rank, c) - 1]
+            wanted = _ranked_best(good, np.zeros(c, dtype=np.int64), 1, neighbour.edge.rank)[0]
             edge_dist = np.abs(wanted - good) / sup.scale
             return EdgePairs(neighbour, "rank", np.arange(c), candidates, np.zeros(c), edge_dist, np.full(c, -1))
         if not neighbour.nodes:
