@@ -27,11 +27,13 @@ MATCH_TABLE_SETTINGS = (
 #: query trees (anchors scored by their own relations), negated relations, attribute words
 #: (colour, size), names read against the scene's own labels, viewpoint frames, the polarity of
 #: abstract predicates, furniture-true spatial relations, and relations to parts of an entity
-#: ("in the corner of the room", read from the whole's box). Ablating ``furniture_relations`` builds
-#: the spatial scorer without them (``create_spatial_scorer``): the rules read ``CLASSIC_MARGINS``
-#: (a direction only past the anchor's face, "under" only below its bottom, "on" only on its top,
-#: "against" as "near") and the SRP loads the previous checkpoint ``srp_base``, trained on those,
-#: instead of the default ``srp_base_v2``; the GNN and every other part stay as they are.
+#: ("in the corner of the room", read from the whole's box), and ranks counted among the candidates
+#: that fit the query's other relations ("the chair at the table, second from the left"). Ablating
+#: ``furniture_relations`` builds the spatial scorer without them (``create_spatial_scorer``): the
+#: rules read ``CLASSIC_MARGINS`` (a direction only past the anchor's face, "under" only below its
+#: bottom, "on" only on its top, "against" as "near") and the SRP loads the previous checkpoint
+#: ``srp_base``, trained on those, instead of the default ``srp_base_v2``; the GNN and every other
+#: part stay as they are.
 ABLATABLE_PARTS = (
     "trees",
     "negation",
@@ -41,6 +43,7 @@ ABLATABLE_PARTS = (
     "polarity",
     "furniture_relations",
     "entity_parts",
+    "ranks_among_fitting",
 )
 
 

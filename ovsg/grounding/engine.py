@@ -78,6 +78,8 @@ PART_SCALE_SHARE = 0.15
 PART_MIN_SCALE = 0.2
 #: The least score a subtree gets, so that an anchor whose own relations all fail still ranks by the rest.
 CONTEXT_FLOOR = 1e-3
+#: A rank counts the candidates whose name and other relations score at least this share of the best's.
+FITTING_SHARE = 0.05
 
 
 class GroundingError(ValueError):
@@ -173,39 +175,76 @@ class Grounder:
         view = query.viewpoint if self.config.uses("viewpoints") else None
         ignored: list[str] = []
         walk = _TreeWalk(hanging, view, self._viewer_look(view), ignored)
-        edges = self._relations(query.target, candidates, walk)
+        edges = self._relations(query.target, candidates, walk, target_dist)
         return MatchTable(candidates, target_dist, edges, ignored, self.config.match_table_settings())
 
-    def _relations(self, parent: QueryNode, nodes: np.ndarray, walk: _TreeWalk) -> list[EdgePairs]:
-        """The pairs of each relation hanging from a query node, for the scene nodes that may play it."""
-        edges = []
-        for branch in walk.hanging.get(parent.key, []):
-            edge = branch.edge
-            if edge.negated and not self.config.uses("negation"):
-                walk.ignored.append(f"{format_edge(edge)}: negation is ablated")
-                continue
-            part = self._part_relation(branch, walk)
-            absent = [child.name for child in branch.children if not self._in_scene(child)]
-            # an anchor's relation to something the scene lacks says nothing about the anchor
-            if branch.depth > 1 and absent and part is None:
-                walk.ignored.append(f"{format_edge(edge)}: nothing in the scene resembles {absent[0]!r}")
-                continue
-            neighbour = Neighbour(branch.children, edge, branch.parent_is_subject)
-            view = walk.viewpoint
-            faced = view is not None and view.position is None and view.facing in neighbour.nodes
-            try:
-                if part is not None:
-                    pairs = self._part_pairs(neighbour, nodes, *part)
-                else:
-                    pairs = self._with_context(self._edge_pairs(neighbour, nodes, walk.look, faced), walk)
-            except UnknownPhraseError as err:  # one unreadable relation should not sink the whole query
-                log.warning("ignoring the relation %r: %s", format_edge(edge), err)
-                walk.ignored.append(f"{format_edge(edge)}: {err}")
-                continue
-            if edge.negated:
-                pairs = negated_pairs(pairs, len(nodes), self.config.scoring.sigma_v)
-            edges.append(pairs)
-        return edges
+    def _relations(
+        self, parent: QueryNode, nodes: np.ndarray, walk: _TreeWalk, node_dist: np.ndarray | None = None
+    ) -> list[EdgePairs]:
+        """The pairs of each relation hanging from a query node, for the scene nodes that may play it.
+
+        Ranks come last and rank only the nodes that fit the rest (``_fitting``): "the chair at the
+        table, third from the left" counts chairs at the table, not every chair of the room.
+        ``node_dist``: the nodes' own name distances, where they have them (the target's candidates).
+        """
+        branches = walk.hanging.get(parent.key, [])
+        is_rank = [relation_type(b.edge.type).encoder == "rank" for b in branches]
+        pairs: dict[int, EdgePairs] = {}
+        for i, branch in enumerate(branches):
+            if not is_rank[i]:
+                self._add_pairs(pairs, i, branch, nodes, walk, None)
+        fitting = None
+        if any(is_rank) and pairs and self.config.uses("ranks_among_fitting"):
+            fitting = self._fitting(nodes, list(pairs.values()), node_dist)
+        for i, branch in enumerate(branches):
+            if is_rank[i]:
+                self._add_pairs(pairs, i, branch, nodes, walk, fitting)
+        return [pairs[i] for i in sorted(pairs)]
+
+    def _fitting(self, nodes: np.ndarray, edges: list[EdgePairs], node_dist: np.ndarray | None) -> np.ndarray:
+        """Which nodes fit their name and non-rank relations nearly as well as the best one does. Shapes: (C,) bool."""
+        dist = np.zeros(len(nodes)) if node_dist is None else node_dist
+        table = MatchTable(nodes, dist, edges)
+        score = np.exp(-dist / self.config.scoring.sigma_v) * context_likelihood(
+            table, self.config.scoring, self.config.tree_reduction
+        )
+        return score >= FITTING_SHARE * score.max()
+
+    def _add_pairs(
+        self,
+        pairs: dict[int, EdgePairs],
+        i: int,
+        branch: Branch,
+        nodes: np.ndarray,
+        walk: _TreeWalk,
+        fitting: np.ndarray | None,
+    ) -> None:
+        """The pairs of one relation into ``pairs[i]``, or the reason it is left out into ``walk.ignored``."""
+        edge = branch.edge
+        if edge.negated and not self.config.uses("negation"):
+            walk.ignored.append(f"{format_edge(edge)}: negation is ablated")
+            return
+        part = self._part_relation(branch, walk)
+        absent = [child.name for child in branch.children if not self._in_scene(child)]
+        # an anchor's relation to something the scene lacks says nothing about the anchor
+        if branch.depth > 1 and absent and part is None:
+            walk.ignored.append(f"{format_edge(edge)}: nothing in the scene resembles {absent[0]!r}")
+            return
+        neighbour = Neighbour(branch.children, edge, branch.parent_is_subject)
+        view = walk.viewpoint
+        faced = view is not None and view.position is None and view.facing in neighbour.nodes
+        try:
+            if part is not None:
+                found = self._part_pairs(neighbour, nodes, *part)
+            else:
+                found = self._with_context(self._edge_pairs(neighbour, nodes, walk.look, faced, fitting), walk)
+        except UnknownPhraseError as err:  # one unreadable relation should not sink the whole query
+            log.warning("ignoring the relation %r: %s", format_edge(edge), err)
+            walk.ignored.append(f"{format_edge(edge)}: {err}")
+            return
+        if edge.negated:
+            found = negated_pairs(found, len(nodes), self.config.scoring.sigma_v)
+        pairs[i] = found
 
     def _part_relation(self, branch: Branch, walk: _TreeWalk) -> tuple[str, QueryNode | None] | None:
         """(part, whole) when a relation places its parent at a part of something ("in the corner of the room").
@@ -288,7 +327,8 @@ class Grounder:
         table scores (with all of them when attributes are ablated; with its colour words for a node
         whose colour no table scores), or, for a node with an instance feature, CLIP's reading of the
         name against it (``instance_features``). With ``scene_names`` a label of the name's own kind
-        is distance 0 and the recorded distance is the name read against the scene's labels
+        is distance 0 (the kind of the name with its unscored words, else of the name alone: "the clean
+        standard toilet" is a toilet) and the recorded distance is the name read against the scene's labels
         (``SceneNames.relative``); without it the two are the same. Each distinct label is compared
         once and gathered per node. Shapes: (N_t,), (N_t,), (N_t,).
         """
@@ -306,6 +346,8 @@ class Grounder:
             if rows.any():
                 dist[rows] = (1.0 - labels.features @ encoder.encode_one(text))[labels.of_node[rows]]
                 same[rows] = self.names.same_kind(text, node.type)[rows]
+        if reading and not same.any():  # "the clean standard toilet" is still a toilet
+            same = self.names.same_kind(node.name, node.type)
         instance = self.graph.instance_features(node.type)
         if instance is not None:
             text = instance_text(node, reading)
@@ -365,15 +407,21 @@ class Grounder:
 
     # ----------------------------------------------------------------- stage 2
     def _edge_pairs(
-        self, neighbour: Neighbour, candidates: np.ndarray, look: np.ndarray | None, faced: bool = False
+        self,
+        neighbour: Neighbour,
+        candidates: np.ndarray,
+        look: np.ndarray | None,
+        faced: bool = False,
+        fitting: np.ndarray | None = None,
     ) -> EdgePairs:
         """``look``: the viewer's look direction (2,) when the query names a viewpoint, else None;
-        ``faced``: the viewpoint faces this relation's anchor ("facing the sofa, the lamp left of it")."""
+        ``faced``: the viewpoint faces this relation's anchor ("facing the sofa, the lamp left of it");
+        ``fitting``: (C,) the candidates a rank counts among (all when None)."""
         role = relation_type(neighbour.edge.type).encoder
         if role == "words":
             return self._stated_pairs(neighbour, candidates)
         if role == "rank":
-            return self._superlative_pairs(neighbour, candidates, look)
+            return self._superlative_pairs(neighbour, candidates, look, fitting)
         if len(neighbour.nodes) == 2:
             return self._between_pairs(neighbour, candidates)
         return self._pose_pairs(neighbour, candidates, look, faced)
@@ -468,17 +516,24 @@ class Grounder:
         edge_dist = -log_expit((inside - BETWEEN_MIN_SHARE) / BETWEEN_TEMPERATURE)
         return EdgePairs(neighbour, "between", owner, a1, node_dist, edge_dist, np.full(len(owner), -1), a2)
 
-    def _superlative_pairs(self, neighbour: Neighbour, candidates: np.ndarray, look: np.ndarray | None) -> EdgePairs:
-        """Superlatives rank the candidates against each other (per anchor when there is one)."""
+    def _superlative_pairs(
+        self, neighbour: Neighbour, candidates: np.ndarray, look: np.ndarray | None, fitting: np.ndarray | None
+    ) -> EdgePairs:
+        """Superlatives rank the candidates against each other (per anchor when there is one): the wanted
+        measure is the rank-th best among the ``fitting`` candidates, and every candidate is scored by how
+        far its own measure is from it."""
         sup = read_superlative(neighbour.edge.phrase)
         boxes = self.graph.boxes
         c = len(candidates)
+        if fitting is None:
+            fitting = np.ones(c, dtype=bool)
         if not sup.anchored:
             if neighbour.nodes:
                 raise GroundingError(f"the superlative {neighbour.edge.phrase!r} takes no reference entity")
             good = goodness(sup, boxes[candidates], look=look)
             # rank r ("second from the left"): the r-th best measure is the one to match
-            wanted = _ranked_best(good, np.zeros(c, dtype=np.int64), 1, neighbour.edge.rank)[0]
+            counted = good[fitting]
+            wanted = _ranked_best(counted, np.zeros(len(counted), dtype=np.int64), 1, neighbour.edge.rank)[0]
             edge_dist = np.abs(wanted - good) / sup.scale
             return EdgePairs(neighbour, "rank", np.arange(c), candidates, np.zeros(c), edge_dist, np.full(c, -1))
         if not neighbour.nodes:
@@ -491,7 +546,8 @@ class Grounder:
         keep = other != candidates[owner]
         owner, pos, other = owner[keep], pos[keep], other[keep]
         good = goodness(sup, boxes[candidates[owner]], boxes[other])
-        wanted = _ranked_best(good, pos, len(pool), neighbour.edge.rank)
+        counted = fitting[owner]
+        wanted = _ranked_best(good[counted], pos[counted], len(pool), neighbour.edge.rank)
         edge_dist = np.abs(wanted[pos] - good) / sup.scale
         return EdgePairs(neighbour, "rank", owner, other, pool_dist[pos], edge_dist, np.full(len(owner), -1))
 

@@ -102,6 +102,7 @@ def test_without_colours_a_colour_word_is_read_with_the_name_as_before(encoders)
     nodes = [Node(1, "object", "box", box(0.0)), Node(2, "object", "brown box", box(2.0))]
     graph = SceneGraph(nodes, [], encoders, name="colourless")
     on, off = Grounder(graph), Grounder(graph, GroundingConfig(ablate=("attributes",)))
-    for query in ("target @ box (brown)", "target @ box (striped)"):
-        assert [(r.node.id, r.score) for r in on.ground(query)] == [(r.node.id, r.score) for r in off.ground(query)]
-    assert on.ground("target @ box (brown)")[0].node.id == 2
+    query = "target @ box (brown)"
+    assert [(r.node.id, r.score) for r in on.ground(query)] == [(r.node.id, r.score) for r in off.ground(query)]
+    assert on.ground(query)[0].node.id == 2
+    assert on.ground("target @ box (striped)")[0].node.id == 1  # a word no table reads leaves the box a box

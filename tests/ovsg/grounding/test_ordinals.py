@@ -71,3 +71,24 @@ def hall(encoders):
 )
 def test_ranks_measured_from_an_anchor(hall, query, expected):
     assert Grounder(hall, GroundingConfig()).ground(query)[0].node.id == expected
+
+
+@pytest.fixture(scope="module")
+def dining(encoders):
+    """A table with three chairs along it (ids 2-4, west to east) and a chair alone far to the west (id 1)."""
+    chairs = [
+        {"id": k, "label": "chair", "box": {"center": [x, 1.0, 0.45], "size": [0.5, 0.5, 0.9]}}
+        for k, x in ((1, -4.0), (2, 1.0), (3, 2.0), (4, 3.0))
+    ]
+    table = {"id": 9, "label": "table", "box": {"center": [2.0, 1.7, 0.4], "size": [3.0, 0.9, 0.8]}}
+    doc = {"format": "ovsg-scene", "version": 1, "name": "dining", "objects": [*chairs, table]}
+    return parse_scene(doc, source="dining.json").build(encoders)
+
+
+@pytest.mark.parametrize(("rank", "expected"), [("", 2), ("second ", 3), ("third ", 4)])
+def test_a_rank_counts_the_chairs_that_fit_the_rest(dining, rank, expected):
+    """'The chair at the table, second from the left' counts chairs at the table, not the lone chair by the wall."""
+    query = f"target @ chair; chair -- next to -- table; chair -- {rank}leftmost [superlative]"
+    assert Grounder(dining).ground(query)[0].node.id == expected
+    counted_all = Grounder(dining, GroundingConfig(ablate=("ranks_among_fitting",))).ground(query)[0].node.id
+    assert rank == "" or counted_all != expected

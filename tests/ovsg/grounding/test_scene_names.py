@@ -77,3 +77,14 @@ def test_a_scene_that_has_the_name_itself_means_that_label(encoders) -> None:
         results = Grounder(graph).ground(f"target @ {name}")
         likelihoods = [r.explanation["target"]["node_likelihood"] for r in results]
         assert results[0].node.id == exact and likelihoods[0] > 1.5 * likelihoods[1]  # not merged into one kind
+
+
+def test_words_no_table_scores_do_not_make_a_name_less_its_kind(encoders) -> None:
+    """'the clean standard toilet' is the toilet: its unscored words must not let the toilet paper near it."""
+    nodes = [Node(1, "object", "toilet", box(0.0)), Node(2, "object", "toilet paper", box(1.0, size=(0.1, 0.1, 0.1)))]
+    grounder = Grounder(SceneGraph(nodes, [], encoders, name="bathroom"))
+    plain = grounder.ground("target @ toilet")[0]
+    described = grounder.ground("target @ toilet (clean, standard)", top_k=2)
+    assert described[0].node.id == 1
+    assert described[0].explanation["target"]["node_distance"] <= plain.explanation["target"]["node_distance"]
+    assert len(described) == 1  # the toilet paper is not even a candidate
