@@ -438,6 +438,7 @@ class _Reader:
             if self._inverted_opening():
                 return self._sentence_end()
             fronted = [*self.group_relations, *self._fronted_relations(), *self._place_with_kind()]
+            self._past_part_of()
             mention = self._bare_direction() or self._noun_phrase()
             if mention is not None and mention.node.name in lx.GENERIC_NOUNS:
                 mention = self._named_after_copula() or mention  # "the object is a blue pillow"
@@ -469,7 +470,7 @@ class _Reader:
                     self.i += 1  # "Straddled by a chair.": a participle of the target, then its relation
             if inverted or self._inverted():
                 pass
-            elif self._at_pronoun():
+            elif self._at_pronoun() or self._past_part_of(of_pronoun=True):
                 self.i += 1
                 about_target = True
             elif self._relation_ahead(self.i) or self._longest(lx.WITH_WORDS, self.i):  # "Maybe under the couch."
@@ -502,6 +503,18 @@ class _Reader:
             if about_target:
                 self._modifiers(self.target)
         self._sentence_end()
+
+    def _past_part_of(self, of_pronoun: bool = False) -> bool:
+        """ "The side of it is against a wall", "the back of the chair faces the door": where a part of a
+        thing is, the thing is (boxes have no parts); the cursor moves to what follows "of", which
+        must be a pronoun with ``of_pronoun``."""
+        i = self.i + self._at_word(self.i, "the")
+        if not (self._at_word(i, *lx.PART_WORDS, *lx.ENTITY_PARTS) and self._at_word(i + 1, "of")):
+            return False
+        if not (self._at_word(i + 2, *lx.PRONOUNS) or (not of_pronoun and self._noun_phrase_ahead(i + 2))):
+            return False
+        self.i = i + 2
+        return True
 
     def _sentence_end(self) -> None:
         while self.i < len(self.toks) and self.words[self.i] not in _SENTENCE_END:
@@ -1633,6 +1646,11 @@ class _Reader:
                 if word in lx.SUBJECTIVE_WORDS and self._noun_at(i + 1, allow_one=True):
                     i += 1  # "the correct bin", "the main table"
                     continue
+                if word == "one" and self._at_word(i + 1, "of") and self._noun_phrase_ahead(i + 2):
+                    self.i = i + 2  # "one of many office chairs sits ...": one of them
+                    member = self._noun_phrase()
+                    assert member is not None  # a noun phrase is ahead
+                    return replace(member, count=1)
                 if word in _DEGREE_WORDS and self._tag_at(i + 1) in {"JJ", "JJR", "VBN"}:
                     i += 1  # "the very large table"
                     continue

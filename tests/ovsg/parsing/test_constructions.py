@@ -654,3 +654,23 @@ def test_on_the_right_to_is_right_of(parser: OfflineParser) -> None:
     graph = parser.parse("the bin on the right to the sofa")
     assert [(e.subject.name, e.object.name if e.object else None) for e in graph.edges] == [("bin", "sofa")]
     assert base_relations_of(graph.edges[0].phrase) == base_relations_of("right of")
+
+
+@pytest.mark.parametrize(
+    "text, expected",
+    [
+        # one of a group is one of its kind
+        ("one of the stools sits by the bar", "target @ stool; stool -- by -- bar"),
+        ("one of several lamps is next to the bed", "target @ lamp; lamp -- next to -- bed"),
+        ("it is one of the stools at the counter", "target @ stool; stool -- at -- counter"),
+        # where a part of a thing is, the thing is
+        ("the back of the sofa is against the wall", "target @ sofa; sofa -- against -- wall"),
+        ("a red sofa. the side of it is by the window.", "target @ sofa (red); sofa (red) -- by -- window"),
+        # verbs of place
+        ("the stool sits before the bar", "target @ stool; stool -- in front of -- bar"),
+        ("the stools surrounding the bar", "target @ stool; stool -- around -- bar"),
+        ("the cabinets lining the wall", "target @ cabinet; cabinet -- along -- wall"),
+    ],
+)
+def test_members_parts_and_placing_verbs(parser: OfflineParser, text: str, expected: str) -> None:
+    check(parser, text, expected)
