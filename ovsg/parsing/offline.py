@@ -1105,12 +1105,15 @@ class _Reader:
             if self._at_word(end, "one") and self._at_word(end + 1, "to", "from"):
                 end += 2  # "the second closest one to the whiteboard"
             self.i = self._part_of_anchor_end(end)  # "closest to the foot of the bed": to the bed
+            sides = [w for w in self.words[end : self.i] if w in {"left", "right"}]
             anchor = self._anchor(attach)
             if anchor is None:
                 self.unread.append(f"'{word}' compares distances, but nothing follows to measure from")
                 return attach, None
             phrase = f"{word} {lx.ANCHORED_SUPERLATIVES[word]}"
             self._add(attach, phrase, anchor, "superlative", rank=rank)
+            if sides:  # "closest to the left of the toilet": left of it, and the closest of those
+                self._add(attach, f"{sides[0]} of", anchor)
             return self._next_attach(attach, anchor), (attach, phrase, False)
         j = self.i + (self.words[self.i] == "the")
         if (
@@ -2087,7 +2090,7 @@ class _Reader:
     def _starts_new_entity(self, i: int, name: list[int]) -> bool:
         """ "the pillow Nami adores", "the sofa someone is sitting on": a new name after a noun."""
         tok, word = self.toks[i], self.words[i]
-        if not any(self._noun_like(k) for k in name):
+        if not any(self._noun_like(k) or self._dictionary_noun(k) for k in name):  # "mug" tagged JJ
             return False
         if word in self.vocab.agents or word in lx.PERSON_WORDS:
             return True
@@ -2112,7 +2115,8 @@ class _Reader:
             or (j and self.toks[k].tag == "VBN" and self.toks[name[j - 1]].tag == "RB")
         )
         attributes, text = self._split_attributes(text, adjectives)
-        return QueryNode(text, self._type_of(text, [self.toks[k] for k in name], role), attributes)
+        determined = name[0] > 0 and self.words[name[0] - 1] in lx.DETERMINERS
+        return QueryNode(text, self._type_of(text, [self.toks[k] for k in name], role, determined), attributes)
 
     def _split_attributes(self, text: str, adjectives: frozenset[str] = frozenset()) -> tuple[tuple[str, ...], str]:
         """Colour, size, shape and material words and other adjectives before a name are attributes:
@@ -2155,7 +2159,8 @@ class _Reader:
                 words.append(word)
         return " ".join(words)
 
-    def _type_of(self, text: str, name: list[_Tok], role: str | None) -> str:
+    def _type_of(self, text: str, name: list[_Tok], role: str | None, determined: bool = False) -> str:
+        """``determined``: the name comes after a determiner ("the Towel" names a kind, not a person)."""
         known = self.vocab.type_of(text)
         if known is not None:
             return known
@@ -2165,8 +2170,8 @@ class _Reader:
             return "agent"
         nouns = _dictionary()[0]
         proper = all(t.title and (t.tag in {"NNP", "NNPS"} or t.word not in nouns) for t in name)
-        if proper and (not name[0].initial or text not in nouns):
-            return "agent"
+        if proper and (not name[0].initial or text not in nouns) and not (determined and text in nouns):
+            return "agent"  # "next to Bob", "Zoro's mug"; not "the Towel"
         return "object"
 
     def _as_agent(self, node: QueryNode) -> QueryNode:

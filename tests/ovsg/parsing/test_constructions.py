@@ -670,6 +670,15 @@ def test_on_the_right_to_is_right_of(parser: OfflineParser) -> None:
         ("the stool sits before the bar", "target @ stool; stool -- in front of -- bar"),
         ("the stools surrounding the bar", "target @ stool; stool -- around -- bar"),
         ("the cabinets lining the wall", "target @ cabinet; cabinet -- along -- wall"),
+        # a capital after a determiner is a kind, not a person; a person after a noun the tagger misreads
+        ("the Towel by the Toilet", "target @ towel; towel -- by -- toilet"),
+        ("the chair next to Bob", "target @ chair; chair -- next to -- bob {agent}"),
+        ("the mug Anna likes", "target @ mug; anna {agent} -- like [abstract] -- mug"),
+        # the closest on one side of an anchor
+        (
+            "the mat closest to the left of the sink",
+            "target @ mat; mat -- closest to [superlative] -- sink; mat -- left of -- sink",
+        ),
     ],
 )
 def test_members_parts_and_placing_verbs(parser: OfflineParser, text: str, expected: str) -> None:
