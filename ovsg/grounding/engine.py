@@ -458,6 +458,17 @@ class Grounder:
         norm = float(np.linalg.norm(d))
         return d / norm if norm > VIEWER_MIN_DISTANCE else None
 
+    def _look_at(self, nodes: np.ndarray) -> np.ndarray | None:
+        """Where a speaker who names no viewpoint looks when ranking things ("the chair on the far left"):
+        from amid the room's objects at the things compared. None (world axes) when they are amid them.
+
+        Shapes: nodes (M,) -> (2,) unit. On the development sets at 4ac2fcd, against world axes: Nr3D
+        66.49 -> 67.57, ScanRefer 63.1 -> 64.4 (no fixed world direction suits both sets).
+        """
+        d = self.graph.centers[nodes, :2].mean(axis=0) - self._room_xy
+        norm = float(np.linalg.norm(d))
+        return d / norm if norm > VIEWER_MIN_DISTANCE else None
+
     def _in_scene(self, node: QueryNode) -> bool:
         """Whether some scene node resembles a query node's name (within ``WEAK_MATCH_DISTANCE``)."""
         _, dist, _ = self._name_distances(node)
@@ -530,6 +541,8 @@ class Grounder:
         if not sup.anchored:
             if neighbour.nodes:
                 raise GroundingError(f"the superlative {neighbour.edge.phrase!r} takes no reference entity")
+            if look is None and self.config.frame != "world":
+                look = self._look_at(candidates[fitting])
             good = goodness(sup, boxes[candidates], look=look)
             # rank r ("second from the left"): the r-th best measure is the one to match
             counted = good[fitting]

@@ -89,6 +89,31 @@ def dining(encoders):
 def test_a_rank_counts_the_chairs_that_fit_the_rest(dining, rank, expected):
     """'The chair at the table, second from the left' counts chairs at the table, not the lone chair by the wall."""
     query = f"target @ chair; chair -- next to -- table; chair -- {rank}leftmost [superlative]"
-    assert Grounder(dining).ground(query)[0].node.id == expected
-    counted_all = Grounder(dining, GroundingConfig(ablate=("ranks_among_fitting",))).ground(query)[0].node.id
+    assert Grounder(dining, GroundingConfig(frame="world")).ground(query)[0].node.id == expected
+    ablated = GroundingConfig(frame="world", ablate=("ranks_among_fitting",))
+    counted_all = Grounder(dining, ablated).ground(query)[0].node.id
     assert rank == "" or counted_all != expected
+
+
+@pytest.fixture(scope="module")
+def east_wall(encoders):
+    """Three chairs along the east wall, south to north (ids 1-3), the rest of the room to the west."""
+    chairs = [
+        {"id": k, "label": "chair", "box": {"center": [x, y, 0.45], "size": [0.5, 0.5, 0.9]}}
+        for k, x, y in ((1, 3.8, 0.0), (2, 4.0, 1.0), (3, 4.2, 2.0))
+    ]
+    rest = [
+        {"id": 4, "label": "table", "box": {"center": [0.0, 1.0, 0.4], "size": [1.2, 0.8, 0.8]}},
+        {"id": 5, "label": "sofa", "box": {"center": [0.0, 2.5, 0.4], "size": [2.0, 0.9, 0.8]}},
+        {"id": 6, "label": "lamp", "box": {"center": [0.0, -0.5, 0.8], "size": [0.3, 0.3, 1.6]}},
+    ]
+    doc = {"format": "ovsg-scene", "version": 1, "name": "east wall", "objects": [*chairs, *rest]}
+    return parse_scene(doc, source="east_wall.json").build(encoders)
+
+
+def test_without_a_viewpoint_ranks_are_seen_from_the_room(east_wall):
+    """Looking at the chairs from the room (east), the leftmost is the northern one; world axes say the western."""
+    assert Grounder(east_wall).ground("target @ chair; chair -- leftmost [superlative]")[0].node.id == 3
+    assert Grounder(east_wall).ground("target @ chair; chair -- rightmost [superlative]")[0].node.id == 1
+    world = Grounder(east_wall, GroundingConfig(frame="world"))
+    assert world.ground("target @ chair; chair -- leftmost [superlative]")[0].node.id == 1
