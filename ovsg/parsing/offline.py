@@ -1092,12 +1092,14 @@ class _Reader:
     # Each reads one relation at the cursor and returns (what the next relation describes, how
     # "and NP" repeats it), or None with the cursor unmoved.
     def _superlative(self, attach: QueryNode, rank: int = 1) -> tuple[QueryNode, _Repeat | None] | None:
-        turned = self.i > 0 and self.words[self.i - 1] in lx.FACE_VERBS | {"turned", "pointing", "pointed"}
+        turned = self.i > 0 and self.words[self.i - 1] in _TURN_VERBS
         for pattern, fixed in lx.SUPERLATIVE_PHRASES:
             end = lx.match_pattern(pattern, self.words, self.i)
             if end is None or (turned and self.words[self.i] == "away"):
                 continue  # "facing away from the door" says how it is turned, not where
             word = fixed or next(lx.SUPERLATIVE_WORDS[w] for w in self.words[self.i : end] if w in lx.SUPERLATIVE_WORDS)
+            if self._orientation(self.i, end, word):
+                return attach, None
             if word not in lx.ANCHORED_SUPERLATIVES:
                 self.i = end
                 self._add(self.top or attach, word, None, "superlative", rank=rank)
@@ -1127,6 +1129,15 @@ class _Reader:
             self._add(self.top or attach, lx.SUPERLATIVE_WORDS[self.words[j]], None, "superlative", rank=rank)
             return attach, None
         return None
+
+    def _orientation(self, start: int, end: int, word: str) -> bool:
+        """ "The armchair is facing to the left": a place after a verb of turning says how a thing is turned,
+        not where it is; reported as unread, the cursor moved to ``end``."""
+        if word not in _TURNED_TO or start == 0 or self.words[start - 1] not in _TURN_VERBS:
+            return False
+        self.unread.append(f"'{' '.join(self.words[start - 1 : end])}': an orientation, which the graph cannot state")
+        self.i = end
+        return True
 
     def _between(self, attach: QueryNode) -> tuple[QueryNode, _Repeat | None] | None:
         for k, pattern in enumerate(lx.BETWEEN):
@@ -1376,6 +1387,8 @@ class _Reader:
         phrase = self._spatial_at(self.i)
         if phrase is not None and phrase[1] > j:
             return None  # a longer spatial phrase: "in front and to the left of"
+        if len(found) == 1 and self._orientation(self.i, j, found[0]):
+            return attach, None
         beside = [w for w in self.words[self.i : j] if w in lx.ITS_DIRECTIONS]
         self.i = j
         subject = self.top or attach
@@ -1400,6 +1413,8 @@ class _Reader:
             shared = self._shared_anchor(attach)
             if shared is not None:  # "above, and to the left of the toilet": one anchor for both
                 self._add(attach, phrase, shared)
+                return attach, None
+            if entry.alone is not None and self._orientation(save, end, entry.alone):
                 return attach, None
             if entry.alone is not None:
                 self._add(self.top or attach, entry.alone, None, "superlative")
@@ -1489,12 +1504,22 @@ class _Reader:
         if whole.node.type == "agent":
             self._add(whole.node, "own", attach, "abstract")
             return attach, None
+        if whole.count >= 2 and whole.node.name.split()[-1] == attach.name.split()[-1]:
+            return attach, None  # "the furthest left one out of the three tables": the ones it is picked from
         self._add(attach, "in", whole.node)
         return self._next_attach(attach, whole.node), None
 
     def _predicate(self, attach: QueryNode) -> tuple[QueryNode, _Repeat | None] | None:
         """After a copula, what the entity is like: "it is brown", "white and cube-shaped", "white in
-        color", "the black one", "a brown box" (its own name): attributes of ``attach``."""
+        color", "the black one", "a brown box" (its own name), and what it is made of ("made of wood", with
+        or without a copula): attributes of ``attach``."""
+        made = lx.match_pattern(_MADE_OF, self.words, self.i)
+        if made is not None and self._noun_at(made, allow_one=False):  # "(it is) made out of wood": its material
+            self.i = made
+            material = self._noun_phrase()
+            assert material is not None  # a noun is ahead
+            self._grow(attach, (*material.node.attributes, material.node.name))
+            return attach, None
         if self.i == 0 or self.words[self.i - 1] not in _COPULAS:
             return None
         start = self.i
@@ -2359,6 +2384,10 @@ _UNARY_SUPERLATIVES = frozenset(lx.UNARY_DIRECTIONS.values())
 #: How far past a name its phrase may run on to a scene name, and what ends the search.
 _RUN_ON_REACH = 6
 _RUN_ON_STOPS = frozenset({"DT", "IN", "PRP", "PRP$", "WDT", "WP", "VBZ", "VBP", "VBD", "MD", "TO", ",", ".", ":"})
+_MADE_OF = lx.compile_pattern("made|built|constructed out? of|from")
+#: Places a turned thing faces ("facing to the left"), not where it stands, and the verbs of turning.
+_TURNED_TO = frozenset({"leftmost", "rightmost", "frontmost", "backmost"})
+_TURN_VERBS = lx.FACE_VERBS | {"turned", "pointing", "pointed"}
 _RUN_ON_STOP_WORDS = frozenset({"that", "which", "who", "is", "are", "was", "were", "be", "has", "have", "with", "of"})
 #: Words after which an adjective says what the entity is like ("it is brown").
 _COPULAS = frozenset({"is", "are", "was", "were", "'s", "be", "am", "looks", "look", "seems", "appears", "remains"})

@@ -674,6 +674,11 @@ def test_on_the_right_to_is_right_of(parser: OfflineParser) -> None:
         ("the Towel by the Toilet", "target @ towel; towel -- by -- toilet"),
         ("the chair next to Bob", "target @ chair; chair -- next to -- bob {agent}"),
         ("the mug Anna likes", "target @ mug; anna {agent} -- like [abstract] -- mug"),
+        # how a thing is turned is not where it is; the ones it is picked from are no anchor; what it is made of
+        ("the armchair is facing to the right. it is by the lamp.", "target @ armchair; armchair -- by -- lamp"),
+        ("the stool is the leftmost one out of the four stools", "target @ stool; stool -- leftmost [superlative]"),
+        ("the crate is made out of wood", "target @ crate (wood)"),
+        ("a crate made of tin by the door", "target @ crate (tin); crate (tin) -- by -- door"),
         # the closest on one side of an anchor
         (
             "the mat closest to the left of the sink",
