@@ -716,10 +716,9 @@ class _Reader:
             or self._relation_ahead(self.i)
         ):
             return False
-        if tok.word in lx.FACE_VERBS | lx.STAND_VERBS and self._noun_phrase_ahead(
-            self.i + 1 + self._at_word(self.i + 1, *lx.VIEW_PREPOSITIONS)
-        ):
-            return False  # "Face the door.", "stand by the window": a viewer clause, not a filler
+        j = self.i + 1 + self._at_word(self.i + 1, *lx.VIEW_PREPOSITIONS, "in", "through")
+        if tok.word in lx.FACE_VERBS | lx.STAND_VERBS and self._noun_phrase_ahead(j + self._at_word(j, "from")):
+            return False  # "Face the door.", "stand by the window", "walk in from the door": a viewer clause
         return not (tok.title and not tok.initial)  # a name inside the sentence is no filler
 
     def _viewpoint(self) -> bool:
@@ -743,7 +742,12 @@ class _Reader:
                 self.i += 1
                 facing = self._viewed_entity() or facing
             elif word in lx.STAND_VERBS or (word == "from" and position is None):
-                self.i += 1 + (word in lx.STAND_VERBS and self._at_word(self.i + 1, "from"))
+                self.i += 1
+                if word in lx.STAND_VERBS and self._at_word(self.i, "in", "through") and self._at_word(
+                    self.i + 1, "from", "the", "a"
+                ):
+                    self.i += 1  # "when you walk in from the door", "coming through the door": where one enters
+                self.i += word in lx.STAND_VERBS and self._at_word(self.i, "from")
                 position = self._viewed_entity(spatial=True) or position
             elif word in {"and", ","} and self.i + 1 < len(self.words) and self.words[self.i + 1] in lx.FACE_VERBS:
                 self.i += 1

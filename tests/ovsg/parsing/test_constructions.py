@@ -679,6 +679,15 @@ def test_on_the_right_to_is_right_of(parser: OfflineParser) -> None:
         ("the stool is the leftmost one out of the four stools", "target @ stool; stool -- leftmost [superlative]"),
         ("the crate is made out of wood", "target @ crate (wood)"),
         ("a crate made of tin by the door", "target @ crate (tin); crate (tin) -- by -- door"),
+        # where one comes in is where one stands
+        (
+            "when you walk in from the hall door, the lamp on the left",
+            "target @ lamp; lamp -- leftmost [superlative]; view @ hall door",
+        ),
+        (
+            "coming through the door, it is the stool on the right",
+            "target @ stool; stool -- rightmost [superlative]; view @ door",
+        ),
         # the closest on one side of an anchor
         (
             "the mat closest to the left of the sink",
