@@ -743,8 +743,10 @@ class _Reader:
                 facing = self._viewed_entity() or facing
             elif word in lx.STAND_VERBS or (word == "from" and position is None):
                 self.i += 1
-                if word in lx.STAND_VERBS and self._at_word(self.i, "in", "through") and self._at_word(
-                    self.i + 1, "from", "the", "a"
+                if (
+                    word in lx.STAND_VERBS
+                    and self._at_word(self.i, "in", "through")
+                    and self._at_word(self.i + 1, "from", "the", "a")
                 ):
                     self.i += 1  # "when you walk in from the door", "coming through the door": where one enters
                 self.i += word in lx.STAND_VERBS and self._at_word(self.i, "from")
@@ -1201,6 +1203,8 @@ class _Reader:
         Denied ("without a bag on it", "that doesn't have magazines in front of it") the relations
         are negated.
         """
+        if self._at_word(self.i, "with") and self._spatial_at(self.i) is not None:
+            return None  # "with its back to the cabinet": a relation of the entity itself (near it)
         denied = self._longest(lx.NEGATED_WITH_WORDS, self.i)
         # "that has a book on it, but no lamp": "no" goes on with the last "with", negated
         continued = denied is None and self.words[self.i] == "no" and self.last_with is not None
