@@ -1368,9 +1368,13 @@ class _Reader:
         must end there (no "of", no noun after it: "on the top shelf" names a shelf).
         """
         word = self.words[self.i]
-        if word == "the" and self._at_word(self.i + 1, *lx.UNARY_DIRECTIONS) and self._at_word(self.i + 2, "one"):
-            self._add(self.top or attach, lx.UNARY_DIRECTIONS[self.words[self.i + 1]], None, "superlative")
-            self.i += 3  # "the pillows on the sofa, the left one"
+        k = self.i + (word == "the")
+        after_comma = self.i > 0 and self.words[self.i - 1] == ","
+        head = (self.top or attach).name.split()[-1]
+        named = self._at_word(k + 1, "one") or (after_comma and self._at_word(k + 1, head))
+        if (word == "the" or after_comma) and self._at_word(k, *lx.UNARY_DIRECTIONS) and named:
+            self._add(self.top or attach, lx.UNARY_DIRECTIONS[self.words[k]], None, "superlative")
+            self.i = k + 2  # "the pillows on the sofa, the left one", "bin by the shower, bottom bin"
             return attach, None
         if word not in {"on", "in", "at", "to", "towards", "toward"}:
             return None
