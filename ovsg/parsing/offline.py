@@ -1053,6 +1053,8 @@ class _Reader:
             return True  # "..., when one's back is to the toilet"
         if word in {"when", "if", "while", "whenever"}:
             return self._at_word(i + 1, *lx.VIEWER_WORDS, *lx.FACE_VERBS, *lx.STAND_VERBS)
+        if word in {"as", "once"}:  # "the chair on the left as you walk in the door", not "the same as"
+            return self._at_word(i + 1, "you", "one", "i", "we")
         return word in lx.FACE_VERBS | lx.STAND_VERBS and i > 0 and self.words[i - 1] == ","
 
     def _denied(self, attach: QueryNode) -> None:

@@ -684,7 +684,9 @@ def test_on_the_right_to_is_right_of(parser: OfflineParser) -> None:
         ("the mug by the kettle, top one", "target @ mug; mug -- by -- kettle; mug -- highest [superlative]"),
         # a back turned to a thing is beside it
         ("the stool with its back to the tall shelf", "target @ stool; stool -- near -- shelf (tall)"),
-        # where one comes in is where one stands
+        # where one comes in is where one stands, said after the target too
+        ("the lamp on the left as you walk in the door", "target @ lamp; lamp -- leftmost [superlative]; view @ door"),
+        ("the lamp on the same wall as the sofa", "target @ lamp; lamp -- on -- wall; sofa -- near -- wall"),
         (
             "when you walk in from the hall door, the lamp on the left",
             "target @ lamp; lamp -- leftmost [superlative]; view @ hall door",
