@@ -1937,7 +1937,8 @@ class _Reader:
     def _direction_at(self, i: int) -> tuple[str, int] | None:
         """ "from the left", "to the right", "on the top": the directional superlative and where it ends."""
         i += self._at_word(i, *_COUNTING)  # "the second one counting from the left"
-        i += self._at_word(i, "in") and self._at_word(i + 1, "from")  # "the fourth chair in from the left"
+        # "the fourth chair in from the left", "the second table down from the left", "one over from the right"
+        i += self._at_word(i, "in", "down", "over", "up") and self._at_word(i + 1, "from")
         i += self._at_word(i, "from", "to", "on", "at")
         i += self._at_word(i, "the")
         if i >= len(self.words) or self.words[i] not in lx.ORDINAL_DIRECTIONS:

@@ -679,6 +679,7 @@ def test_on_the_right_to_is_right_of(parser: OfflineParser) -> None:
         ("the stool is the leftmost one out of the four stools", "target @ stool; stool -- leftmost [superlative]"),
         ("the crate is made out of wood", "target @ crate (wood)"),
         ("a crate made of tin by the door", "target @ crate (tin); crate (tin) -- by -- door"),
+        ("the second stool down from the left", "target @ stool; stool -- second leftmost [superlative]"),
         # the target named again after a comma with its place
         ("crate by the sink, bottom crate", "target @ crate; crate -- by -- sink; crate -- lowest [superlative]"),
         ("the mug by the kettle, top one", "target @ mug; mug -- by -- kettle; mug -- highest [superlative]"),
