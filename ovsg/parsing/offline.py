@@ -808,6 +808,8 @@ class _Reader:
         while self.i < len(self.words) and self.words[self.i] in lx.VIEW_PREPOSITIONS:
             self.i += 1
         mention = self._noun_phrase()
+        if mention is not None and mention.node.name in lx.FACING_DIRECTIONS - lx.PART_WORDS:
+            return None  # "look to your left": which way one turns, no entity
         if mention is not None and mention.node.name.split()[-1] in lx.PART_WORDS:  # "the front parts of"
             if not self._at_word(self.i, "of"):
                 return None  # "from the side you sit on it": a side of what is faced, no entity
