@@ -210,10 +210,9 @@ def _tokens(text: str) -> list[_Tok]:
 
 
 def _spelled(tokens: list[_Tok], vocabulary: SceneVocabulary) -> list[_Tok]:
-    """Tokens with misspelt scene words spelt as the scene spells them ("the chiar" in a room with chairs)."""
+    """Tokens with misspelt scene words spelt as the scene spells them ("the chiar" in a room with chairs),
+    and misspelt colour, size and material words as those words ("the bronw door", "a lond table")."""
     scene_words = {w for name in vocabulary.agents | vocabulary.regions | vocabulary.objects for w in name.split()}
-    if not scene_words:
-        return tokens
     english = _dictionary()[1]
     names = vocabulary.multiword_names()
     out: list[_Tok] = []
@@ -225,8 +224,14 @@ def _spelled(tokens: list[_Tok], vocabulary: SceneVocabulary) -> list[_Tok]:
             )
             continue
         known = tok.word in english or tok.lemma in english or tok.word in scene_words or not tok.word.isalpha()
-        spelt = None if known or (tok.title and not tok.initial) else scene_spelling(tok.word, scene_words)
-        out.append(tok if spelt is None else replace(tok, word=spelt, lemma=spelt, tag="NN"))
+        if known or (tok.title and not tok.initial):
+            out.append(tok)
+        elif (spelt := scene_spelling(tok.word, scene_words)) is not None:
+            out.append(replace(tok, word=spelt, lemma=spelt, tag="NN"))
+        elif (spelt := scene_spelling(tok.word, lx.ATTRIBUTE_WORDS)) is not None:
+            out.append(replace(tok, word=spelt, lemma=spelt, tag="JJ"))
+        else:
+            out.append(tok)
     return out
 
 

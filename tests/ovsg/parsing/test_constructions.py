@@ -683,6 +683,9 @@ def test_on_the_right_to_is_right_of(parser: OfflineParser) -> None:
         # the target named again after a comma with its place
         ("crate by the sink, bottom crate", "target @ crate; crate -- by -- sink; crate -- lowest [superlative]"),
         ("the mug by the kettle, top one", "target @ mug; mug -- by -- kettle; mug -- highest [superlative]"),
+        # misspelt colour and size words are still what the thing is like
+        ("the bronw stool", "target @ stool (brown)"),
+        ("a lond blakc bench", "target @ bench (black, long)"),
         # which way one turns is no entity faced
         ("when you walk in the door, look to your right: the lamp", "target @ lamp; view @ door"),
         # a back turned to a thing is beside it
