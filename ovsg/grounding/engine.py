@@ -189,17 +189,17 @@ class Grounder:
         """
         branches = walk.hanging.get(parent.key, [])
         is_rank = [relation_type(b.edge.type).encoder == "rank" for b in branches]
-        pairs: dict[int, EdgePairs] = {}
-        for i, branch in enumerate(branches):
-            if not is_rank[i]:
-                self._add_pairs(pairs, i, branch, nodes, walk, None)
+        found: list[EdgePairs | None] = [
+            None if rank else self._branch_pairs(b, nodes, walk, None) for b, rank in zip(branches, is_rank)
+        ]
         fitting = None
-        if any(is_rank) and pairs and self.config.uses("ranks_among_fitting"):
-            fitting = self._fitting(nodes, list(pairs.values()), node_dist)
+        read = [pairs for pairs in found if pairs is not None]
+        if any(is_rank) and read and self.config.uses("ranks_among_fitting"):
+            fitting = self._fitting(nodes, read, node_dist)
         for i, branch in enumerate(branches):
             if is_rank[i]:
-                self._add_pairs(pairs, i, branch, nodes, walk, fitting)
-        return [pairs[i] for i in sorted(pairs)]
+                found[i] = self._branch_pairs(branch, nodes, walk, fitting)
+        return [pairs for pairs in found if pairs is not None]
 
     def _fitting(self, nodes: np.ndarray, edges: list[EdgePairs], node_dist: np.ndarray | None) -> np.ndarray:
         """Which nodes fit their name and non-rank relations nearly as well as the best one does. Shapes: (C,) bool."""
@@ -210,26 +210,20 @@ class Grounder:
         )
         return score >= FITTING_SHARE * score.max()
 
-    def _add_pairs(
-        self,
-        pairs: dict[int, EdgePairs],
-        i: int,
-        branch: Branch,
-        nodes: np.ndarray,
-        walk: _TreeWalk,
-        fitting: np.ndarray | None,
-    ) -> None:
-        """The pairs of one relation into ``pairs[i]``, or the reason it is left out into ``walk.ignored``."""
+    def _branch_pairs(
+        self, branch: Branch, nodes: np.ndarray, walk: _TreeWalk, fitting: np.ndarray | None
+    ) -> EdgePairs | None:
+        """The pairs of one relation, or None with the reason it is left out in ``walk.ignored``."""
         edge = branch.edge
         if edge.negated and not self.config.uses("negation"):
             walk.ignored.append(f"{format_edge(edge)}: negation is ablated")
-            return
+            return None
         part = self._part_relation(branch, walk)
         absent = [child.name for child in branch.children if not self._in_scene(child)]
         # an anchor's relation to something the scene lacks says nothing about the anchor
         if branch.depth > 1 and absent and part is None:
             walk.ignored.append(f"{format_edge(edge)}: nothing in the scene resembles {absent[0]!r}")
-            return
+            return None
         neighbour = Neighbour(branch.children, edge, branch.parent_is_subject)
         view = walk.viewpoint
         faced = view is not None and view.position is None and view.facing in neighbour.nodes
@@ -241,10 +235,10 @@ class Grounder:
         except UnknownPhraseError as err:  # one unreadable relation should not sink the whole query
             log.warning("ignoring the relation %r: %s", format_edge(edge), err)
             walk.ignored.append(f"{format_edge(edge)}: {err}")
-            return
+            return None
         if edge.negated:
             found = negated_pairs(found, len(nodes), self.config.scoring.sigma_v)
-        pairs[i] = found
+        return found
 
     def _part_relation(self, branch: Branch, walk: _TreeWalk) -> tuple[str, QueryNode | None] | None:
         """(part, whole) when a relation places its parent at a part of something ("in the corner of the room").
@@ -454,9 +448,7 @@ class Grounder:
             return -self.graph.facing[faced[0]]
         middle = self.graph.centers[:, :2].mean(axis=0)
         place = {role: self.graph.centers[found, :2].mean(axis=0) for role, found in members.items()}
-        d = place.get("facing", middle) - place.get("position", middle)
-        norm = float(np.linalg.norm(d))
-        return d / norm if norm > VIEWER_MIN_DISTANCE else None
+        return _direction(place.get("position", middle), place.get("facing", middle))
 
     def _look_at(self, nodes: np.ndarray) -> np.ndarray | None:
         """Where a speaker who names no viewpoint looks when ranking things ("the chair on the far left"):
@@ -465,9 +457,7 @@ class Grounder:
         Shapes: nodes (M,) -> (2,) unit. On the development sets at 4ac2fcd, against world axes: Nr3D
         66.49 -> 67.57, ScanRefer 63.1 -> 64.4 (no fixed world direction suits both sets).
         """
-        d = self.graph.centers[nodes, :2].mean(axis=0) - self._room_xy
-        norm = float(np.linalg.norm(d))
-        return d / norm if norm > VIEWER_MIN_DISTANCE else None
+        return _direction(self._room_xy, self.graph.centers[nodes, :2].mean(axis=0))
 
     def _in_scene(self, node: QueryNode) -> bool:
         """Whether some scene node resembles a query node's name (within ``WEAK_MATCH_DISTANCE``)."""
@@ -768,6 +758,13 @@ def with_ties(results: list[GroundingResult], scores: np.ndarray) -> list[Ground
     return [
         replace(r, tied=int(np.sum(np.isclose(scores, r.score, rtol=TIE_TOLERANCE, atol=0.0))) - 1) for r in results
     ]
+
+
+def _direction(start: np.ndarray, end: np.ndarray) -> np.ndarray | None:
+    """The unit direction (2,) from ``start`` to ``end``, or None when they are within ``VIEWER_MIN_DISTANCE``."""
+    d = end - start
+    norm = float(np.linalg.norm(d))
+    return d / norm if norm > VIEWER_MIN_DISTANCE else None
 
 
 def _ranked_best(good: np.ndarray, group: np.ndarray, groups: int, rank: int) -> np.ndarray:

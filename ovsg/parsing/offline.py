@@ -587,16 +587,10 @@ class _Reader:
             self.i += 1  # "hanging", "placed"
         relations: list[tuple[str, _Mention]] = []
         chained: list[tuple[_Mention, str, _Mention]] = []  # "in front of the desk in front of the window"
-        while True:
-            found = self._relation_phrase_at(self.i)
-            if found is None or found[0].inverse:
-                break
-            self.i = found[2]
-            anchor = self._noun_phrase()
-            if anchor is None:
-                break
-            relations.append((found[1], anchor))
-            while (further := self._chained_relation()) is not None:
+        while (first := self._relation_with_anchor()) is not None:
+            relations.append(first)
+            anchor = first[1]
+            while (further := self._relation_with_anchor()) is not None:
                 chained.append((anchor, *further))
                 anchor = further[1]
             if not (self._at_word(self.i, "and", ",") and self._spatial_at(self.i + 1) is not None):
@@ -622,8 +616,9 @@ class _Reader:
         self._modifiers(subject.node)
         return True
 
-    def _chained_relation(self) -> tuple[str, _Mention] | None:
-        """A relation right after an anchor, and its own anchor: said of that anchor (cursor moved past)."""
+    def _relation_with_anchor(self) -> tuple[str, _Mention] | None:
+        """A relation phrase at the cursor and the anchor after it (cursor moved past), or None (unmoved):
+        each of a fronted chain ("in front of the desk in front of the window is a chair")."""
         found = self._relation_phrase_at(self.i)
         if found is None or found[0].inverse:
             return None
@@ -1241,8 +1236,7 @@ class _Reader:
                 self._grow_by_part(attach, more.node)
             return attach, None
         self._after_noun_phrase(thing)
-        if not negated and self._longest(lx.WITH_WORDS, self.i) is not None:
-            self._with(thing.node)  # "a container with a blue lid": the lid is the container's
+        self._nested_with(thing.node, negated)  # "a container with a blue lid": the lid is the container's
         things = [thing.node]
         while self._at_word(self.i, "and") and self._noun_phrase_ahead(self.i + 1):
             self.i += 1
@@ -1266,8 +1260,7 @@ class _Reader:
             self.i = its
             for node in things:
                 self._add(node, self.last_with, attach, negated=negated)
-            if not negated and self._longest(lx.WITH_WORDS, self.i) is not None:
-                self._with(things[-1])  # "a table to its right with a plant on it": the plant is on the table
+            self._nested_with(things[-1], negated)  # "a table to its right with a plant on it": on the table
             return attach, None
         found = self._spatial_at(self.i)
         if found is None or found[0].inverse:
@@ -1289,12 +1282,18 @@ class _Reader:
             self._add(node, phrase, anchor, negated=negated)
         return attach, None
 
+    def _nested_with(self, thing: QueryNode, negated: bool) -> None:
+        """A "with" right after the thing a "with" brought in is about that thing, unless denied."""
+        if not negated and self._longest(lx.WITH_WORDS, self.i) is not None:
+            self._with(thing)
+
     def _grow_by_part(self, attach: QueryNode, part: QueryNode) -> None:
         """What a part or quality is like, the entity is like ("a black back", "a dark brown color"),
         but for a part's size ("the door with the big handle") and the colour of a minor part."""
         head = part.name.split()[-1]
+        if head in lx.MINOR_PARTS:
+            return
         said = lx.ATTRIBUTE_WORDS if head in lx.QUALITY_NOUNS else lx.COLOUR_WORDS | lx.MATERIAL_WORDS
-        said = frozenset() if head in lx.MINOR_PARTS else said
         self._grow(attach, [a for a in part.attributes if a.split()[-1] in said])
 
     def _alone(self, attach: QueryNode) -> tuple[QueryNode, _Repeat | None] | None:

@@ -690,7 +690,7 @@ def test_on_the_right_to_is_right_of(parser: OfflineParser) -> None:
         ("when you walk in the door, look to your right: the lamp", "target @ lamp; view @ door"),
         # a back turned to a thing is beside it
         ("the stool with its back to the tall shelf", "target @ stool; stool -- near -- shelf (tall)"),
-        # where one comes in is where one stands, said after the target too
+        # where one comes in is where one stands, said after the target too ("as the sofa" is no viewer)
         ("the lamp on the left as you walk in the door", "target @ lamp; lamp -- leftmost [superlative]; view @ door"),
         ("the lamp on the same wall as the sofa", "target @ lamp; lamp -- on -- wall; sofa -- near -- wall"),
         (
