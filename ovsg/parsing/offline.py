@@ -137,6 +137,7 @@ class _Mention:
     places: tuple[str, ...] = ()  # "the back right monitor": more unary superlatives (backmost)
     pointed: bool = False  # "this desk": a demonstrative, which points at the target
     group: bool = False  # "a row of chairs", "the pile": a group, named by a collective noun
+    anchor_rank: int = 1  # "the second bin behind the chair": the rank by closeness to the next anchor
 
 
 @PARSERS.register("offline")
@@ -199,6 +200,9 @@ def _tokens(text: str) -> list[_Tok]:
         if word == "ca" and i + 1 < len(doc) and doc[i + 1].text.lower() == "n't":
             word = "can"
         word = _CONTRACTIONS.get(word, word)
+        if word == "'s" and len(out) > 1 and out[-1].word == "it" and out[-2].tag in {"IN", "TO"}:
+            out[-1] = replace(out[-1], word="its", text="its", tag="PRP$", lemma="its")  # "on it's left": its
+            continue
         if out and word == out[-1].word and word.isalpha():
             continue  # a doubled word: "next to to the desk"
         if word == "ones":  # "the ones in the corner": "one" standing for a kind
@@ -334,6 +338,7 @@ class _Reader:
         self.last_with: str | None = None
         #: The last relation read, (subject, phrase): what ", not the window sill" denies.
         self.last_relation: tuple[QueryNode, str] | None = None
+        self.anchor_rank: tuple[QueryNode, int] | None = None  # an ordinal waiting for its anchor
 
     # ------------------------------------------------------------------ top level
     def read(self) -> ParsedQuery:
@@ -1679,6 +1684,7 @@ class _Reader:
         """Read a noun phrase at the cursor and move past it; None (cursor unmoved) when there is none."""
         i, n = self.i, len(self.toks)
         count, superlative, least, possessive_verb, other, rank, ordinal_at = 1, None, False, None, False, 1, -1
+        anchor_rank = 1
         places: tuple[str, ...] = ()
         pointed = False
         possessor: list[int] = []
@@ -1769,7 +1775,7 @@ class _Reader:
                     continue
                 if (
                     word in lx.SUPERLATIVE_WORDS
-                    and word != "middle"  # "the middle of the room" is a place
+                    and lx.SUPERLATIVE_WORDS[word] != "middle"  # "the middle of the room" is a place
                     and self._at_word(i + 1, "of")
                     and self._noun_phrase_ahead(i + 2)
                 ):
@@ -1853,6 +1859,8 @@ class _Reader:
                 superlative, self.i = found
             elif superlative is None and self._at_word(self.i, "from") and self._noun_phrase_ahead(self.i + 1):
                 superlative = "closest"  # "the second desk from the window": second closest, measured after
+            elif rank != 1 and self._relation_ahead(self.i) and not self._at_word(self.i, *_HOLDING_WORDS):
+                anchor_rank = rank  # "the 2nd bin behind the chair": second closest to the chair, of those
             elif rank != 1:  # "the second drawer of the dresser": the ordinal is part of the name
                 name, rank = [ordinal_at, *name], 1
         node = self._node(name, role)
@@ -1868,6 +1876,7 @@ class _Reader:
             places,
             pointed,
             group,
+            anchor_rank,
         )
 
     def _counted_modifier(self, i: int) -> bool:
@@ -2007,6 +2016,8 @@ class _Reader:
             self._add(self._as_agent(owner), mention.owner_verb, mention.node, "abstract")
         for place in mention.places:
             self._add(mention.node, place, None, "superlative")
+        if mention.anchor_rank > 1:
+            self.anchor_rank = (mention.node, mention.anchor_rank)
         word = mention.superlative
         if word is None:
             return
@@ -2326,6 +2337,10 @@ class _Reader:
             return
         if edge not in self.edges:
             self.edges.append(edge)
+        waiting = self.anchor_rank
+        if waiting is not None and type_name == "spatial" and obj is not None and waiting[0] == subject:
+            self.anchor_rank = None  # "the 2nd bin behind the chair": and the second closest to it
+            self._add(subject, "closest to", obj, "superlative", rank=waiting[1])
 
 
 def _other(node: QueryNode) -> QueryNode:
@@ -2345,6 +2360,8 @@ _INVERTED_COPULAS = ("is", "are", "sits", "stands", "sit", "stand", "lies", "han
 _OTHER_TWO = lx.compile_pattern("the? other two|2 ones?")
 #: "in the middle of", "on top of", "at the bottom of": said of a thing among others of its kind, its place.
 _PLACE_AMONG_KIND = re.compile(r"^(in|at|on) (the )?(very )?(middle|center|centre|top|bottom) of$")
+#: Relations after an ordinal that hold the things counted ("the second drawer of the dresser"): no closeness.
+_HOLDING_WORDS = ("of", "in", "inside", "within", "on", "atop", "from")
 #: Phrases that say a thing is one of a group of its kind ("in a row of chairs"), and nothing more.
 _MEMBER_PHRASES = frozenset({"in", "within", "among", "amongst", "inside", "part of", "one of"})
 

@@ -364,6 +364,19 @@ def test_viewpoints_and_collectives(parser: OfflineParser, text: str, expected: 
             "the wall mounted mirror above the sink",
             "target @ wall mounted mirror; wall mounted mirror -- above -- sink",
         ),
+        # an ordinal before a relation to an anchor counts outward from that anchor
+        (
+            "the 2nd crate behind the sofa",
+            "target @ crate; crate -- behind -- sofa; crate -- second closest to [superlative] -- sofa",
+        ),
+        (
+            "the third red mug by the tap",
+            "target @ mug (red); mug (red) -- by -- tap; mug (red) -- third closest to [superlative] -- tap",
+        ),
+        ("the second drawer of the dresser", "target @ second drawer; second drawer -- in -- dresser"),
+        # "it's" for "its" after a preposition
+        ("a stool with a crate on it's left", "target @ stool; crate -- left of -- stool"),
+        ("a stool. a crate is to it's right side.", "target @ stool; crate -- right of -- stool"),
         # how a rank is counted
         ("the second stool counting from the left", "target @ stool; stool -- second leftmost [superlative]"),
         ("the first stool from left to right", "target @ stool; stool -- leftmost [superlative]"),
@@ -535,6 +548,14 @@ def test_parts_and_qualities_describe_the_entity(parser: OfflineParser, text: st
         ("the stool in the middle of the group", "target @ stool; stool -- middle [superlative]"),
         ("the stool at the end of the row", "target @ stool; stool -- at the end of -- other stool"),
         ("the plate on top of the stack", "target @ plate; plate -- highest [superlative]"),
+        ("the stool in the centre of the three", "target @ stool; stool -- middle [superlative]"),
+        ("the centre stool", "target @ stool; stool -- middle [superlative]"),
+        ("the stool in the center of the hall", "target @ stool; stool -- in the center of -- hall {region}"),
+        # "furthest left" with no anchor is the leftmost, beside an anchored superlative
+        (
+            "a stool. it is furthest left and closest to the bar.",
+            "target @ stool; stool -- leftmost [superlative]; stool -- closest to [superlative] -- bar",
+        ),
         ("the stool in a row of stools by the bar", "target @ stool; stool -- by -- bar"),
         ("the stool NOT butted up against the bar", "target @ stool; stool -- !against -- bar"),
         (
