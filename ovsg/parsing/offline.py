@@ -1053,6 +1053,26 @@ class _Reader:
                 self.ignored.append(self.toks[self.i])
             self.i += 1
 
+    def _past_minor_part_place(self) -> bool:
+        """Past where on the entity a colour is ("in it", "on top", "on the edges"): not a relation. True
+        when that is a minor part ("on the edges"), whose colour is its own, as in "brown with black legs"."""
+        if self._at_word(self.i, "on", "at", "in") and self._at_word(self.i + 1, "top", "bottom"):
+            self.i += 2
+            return False
+        found = self._spatial_at(self.i)
+        if found is None:
+            return False
+        save, self.i = self.i, found[1]
+        if self._at_word(self.i, "it", "them", "places", "spots"):
+            self.i += 1
+            return False
+        place = self._noun_phrase()
+        part = place.node.name.split()[-1] if place is not None else ""
+        if part not in lx.ENTITY_PARTS | {"edge", "side", "corner", "end"}:
+            self.i = save
+            return False
+        return part in lx.MINOR_PARTS | {"edge"}
+
     def _viewer_clause_at(self, i: int) -> bool:
         """ "when facing", "if you are standing at", ", facing": a viewer clause inside the description."""
         word = self.words[i]
@@ -1228,6 +1248,11 @@ class _Reader:
             self.i = save
             return None
         head = thing.node.name.split()[-1]
+        alone = self._clause_ends(self.i) or self._spatial_at(self.i) is not None  # no noun after the colour
+        if head in lx.COLOUR_WORDS and " " not in thing.node.name and not negated and alone:
+            if not self._past_minor_part_place():  # "plaid with green in it"; not "brown with blue on the edges"
+                self._grow(attach, (*thing.node.attributes, head))
+            return attach, None
         if head in lx.ENTITY_PARTS | lx.QUALITY_NOUNS and not negated:
             # "with four legs": a part of the entity, not in the graph; "has a dark brown color", "a
             # black back", "a glass top": what the part or quality is like, the entity is like
@@ -1556,7 +1581,9 @@ class _Reader:
             save, self.i = self.i, self.i + self._at_word(self.i, "the", "a", "an")
             mention = self._noun_phrase()
             same = mention is not None and (self._names_target(mention.node, True) or mention.node.name == attach.name)
-            if mention is None or not (same or (mention.node.attributes and self._clause_ends(self.i))):
+            ends = self._clause_ends(self.i) or self._at_word(self.i, "with")  # "is a white box with a black top"
+            described = mention is not None and mention.node.attributes and ends
+            if mention is None or not (same or described):
                 self.i = save  # "is a brown box" (its own name), "are the blue flip flops" (another word for it)
                 return None
             attributes, j = list(mention.node.attributes), self.i
@@ -2193,6 +2220,8 @@ class _Reader:
             elif k + 2 < len(words) and words[k + 1] == "shaped":
                 attributes.append(f"{words[k]}-shaped")
                 k += 2
+            elif attributes and words[k] in _ATTRIBUTE_KIND_WORDS:
+                k += 1  # "a medium size monitor", "a brown coloured box": the word says what the last one was
             elif words[k] in lx.ATTRIBUTE_WORDS or words[k].endswith("-shaped") or words[k] in adjectives:
                 attributes.append(words[k])
                 k += 1
@@ -2360,6 +2389,8 @@ _INVERTED_COPULAS = ("is", "are", "sits", "stands", "sit", "stand", "lies", "han
 _OTHER_TWO = lx.compile_pattern("the? other two|2 ones?")
 #: "in the middle of", "on top of", "at the bottom of": said of a thing among others of its kind, its place.
 _PLACE_AMONG_KIND = re.compile(r"^(in|at|on) (the )?(very )?(middle|center|centre|top|bottom) of$")
+#: Words after an attribute that say what kind of attribute it was ("medium size", "brown coloured").
+_ATTRIBUTE_KIND_WORDS = frozenset({"size", "sized", "color", "colour", "colored", "coloured", "toned"})
 #: Relations after an ordinal that hold the things counted ("the second drawer of the dresser"): no closeness.
 _HOLDING_WORDS = ("of", "in", "inside", "within", "on", "atop", "from")
 #: Phrases that say a thing is one of a group of its kind ("in a row of chairs"), and nothing more.

@@ -35,6 +35,14 @@ def check(parser: OfflineParser, text: str, expected: str) -> None:
         ("the bin is next to the door and is a grey bin", "target @ bin (grey); bin (grey) -- next to -- door"),
         ("the crate is dark green", "target @ crate (dark green)"),
         ("the sofa is a grey couch", "target @ sofa (grey)"),
+        ("the kettle is a white box with a black lid", "target @ kettle (black, white)"),
+        # a word after an attribute that says what kind of attribute it was
+        ("a medium size lamp", "target @ lamp (medium)"),
+        ("a brown coloured crate", "target @ crate (brown)"),
+        # a colour "with" names is the entity's, unless it is on a minor part of it
+        ("the rug is grey with some red and yellow in it", "target @ rug (grey, red, yellow)"),
+        ("the stool is black with white on the legs", "target @ stool (black)"),
+        ("the crate with a red lamp on it", "target @ crate; lamp (red) -- on -- crate"),
         # the target named again, by its name or its last word
         (
             "the tiny coffee table. the table is left of the sofa.",
