@@ -138,6 +138,7 @@ class _Mention:
     pointed: bool = False  # "this desk": a demonstrative, which points at the target
     group: bool = False  # "a row of chairs", "the pile": a group, named by a collective noun
     anchor_rank: int = 1  # "the second bin behind the chair": the rank by closeness to the next anchor
+    none: bool = False  # "there is no dispenser above it": what is said of it is denied
 
 
 @PARSERS.register("offline")
@@ -339,6 +340,7 @@ class _Reader:
         #: The last relation read, (subject, phrase): what ", not the window sill" denies.
         self.last_relation: tuple[QueryNode, str] | None = None
         self.anchor_rank: tuple[QueryNode, int] | None = None  # an ordinal waiting for its anchor
+        self.denied: set[QueryNode] = set()  # "no dispenser": its relations are denied
 
     # ------------------------------------------------------------------ top level
     def read(self) -> ParsedQuery:
@@ -347,6 +349,7 @@ class _Reader:
         if self.target is None:
             self._fall_back()
         self._pointed_target()
+        self._deny_what_is_not_there()
         if self.target is None:
             raise ValueError(
                 f"could not find what to look for in {excerpt(self.text)}: it names no object, agent or region to "
@@ -357,6 +360,17 @@ class _Reader:
         if unread:
             log.warning("offline parser: could not read %s of %s", clip("; ".join(unread)), excerpt(self.text))
         return ParsedQuery(self._grown_graph(), tuple(unread))
+
+    def _deny_what_is_not_there(self) -> None:
+        """ "There is no sofa along the wall behind this desk": no such sofa is behind the target. What is
+        said of a thing brought in with "no" is denied: its relation to the target where it has one (what
+        else it is said to be describes it), else all of its relations."""
+        target = self.target.name if self.target is not None else None
+        for node in self.denied:
+            own = [k for k, e in enumerate(self.edges) if e.subject == node and e.object is not None]
+            to_target = [k for k in own if (anchor := self.edges[k].object) is not None and anchor.name == target]
+            for k in to_target or own:
+                self.edges[k] = replace(self.edges[k], negated=True)
 
     def _pointed_target(self) -> None:
         """ "There are some plants next to this cabinet": the cabinet is meant, the plants set the scene.
@@ -474,7 +488,7 @@ class _Reader:
             inverted = self._inverted()  # "To the left of the dresser is a tree."
             if not inverted:
                 self._skip_fillers()  # "it is" and "it should be" are openings too
-                while self._at_word(self.i, *lx.GLUE) and not self._relation_ahead(self.i):
+                while self._at_word(self.i, *lx.GLUE, *lx.INTENSIFIERS, *_ADVERBS) and not self._relation_ahead(self.i):
                     self.i += 1  # "Placed next to the monitor."
                 if self._tag_at(self.i) in {"VBN", "VBD", "VBG"} and self._relation_ahead(self.i + 1):
                     self.i += 1  # "Straddled by a chair.": a participle of the target, then its relation
@@ -1089,7 +1103,7 @@ class _Reader:
         door", "not the pillows on the bed"); a bare entity after it denies the last relation read ("on
         the floor, not the window sill")."""
         self.i += 1
-        while self._at_word(self.i, *lx.GLUE) and not self._relation_ahead(self.i):
+        while self._at_word(self.i, *lx.GLUE, *lx.INTENSIFIERS, *_ADVERBS) and not self._relation_ahead(self.i):
             self.i += 1
         save = self.i
         mention = self._noun_phrase() if not self._relation_ahead(self.i) else None
@@ -1711,7 +1725,7 @@ class _Reader:
         """Read a noun phrase at the cursor and move past it; None (cursor unmoved) when there is none."""
         i, n = self.i, len(self.toks)
         count, superlative, least, possessive_verb, other, rank, ordinal_at = 1, None, False, None, False, 1, -1
-        anchor_rank = 1
+        anchor_rank, none = 1, False
         places: tuple[str, ...] = ()
         pointed = False
         possessor: list[int] = []
@@ -1721,6 +1735,7 @@ class _Reader:
             if not name:
                 if (word in lx.DETERMINERS or tok.tag in {"DT", "PDT", "PRP$"}) and word != "one":
                     other = other or word in {"other", "another"}
+                    none = none or word == "no"
                     pointed = pointed or word in {"this", "these"}
                     i += 1
                     continue
@@ -1891,6 +1906,8 @@ class _Reader:
             elif rank != 1:  # "the second drawer of the dresser": the ordinal is part of the name
                 name, rank = [ordinal_at, *name], 1
         node = self._node(name, role)
+        if node.name in {"nothing", "none"}:  # "nothing on top of it": no object is
+            node, none = replace(node, name="object"), True
         if other:  # "the other 2 doors": doors, not the one described
             node = _other(node)
         return _Mention(
@@ -1904,6 +1921,7 @@ class _Reader:
             pointed,
             group,
             anchor_rank,
+            none,
         )
 
     def _counted_modifier(self, i: int) -> bool:
@@ -2045,6 +2063,8 @@ class _Reader:
             self._add(mention.node, place, None, "superlative")
         if mention.anchor_rank > 1:
             self.anchor_rank = (mention.node, mention.anchor_rank)
+        if mention.none:
+            self.denied.add(mention.node)
         word = mention.superlative
         if word is None:
             return

@@ -226,6 +226,16 @@ def test_relation_words(parser: OfflineParser, text: str, expected: str) -> None
         ("the lamp that is alone", "target @ lamp; other lamp -- !near -- lamp"),
         ("the correct box is the one by itself", "target @ box; other box -- !near -- box"),
         ("the jar not contained in a crate", "target @ jar; jar -- !in -- crate"),
+        # an adverb between "not" and the relation
+        ("the jar not directly under the tap", "target @ jar; jar -- !under -- tap"),
+        ("the jar that is not really near the tap", "target @ jar; jar -- !near -- tap"),
+        # a thing brought in with "no" or "nothing": its relation to the target is denied
+        ("there is no crate under this stool", "target @ stool; crate -- !under -- stool"),
+        (
+            "there is no rug along the wall behind this bench",
+            "target @ bench; rug -- along -- wall; rug -- !behind -- bench",
+        ),
+        ("the shelf with nothing on it", "target @ shelf; object -- !on -- shelf"),
     ],
 )
 def test_negation(parser: OfflineParser, text: str, expected: str) -> None:
