@@ -1142,6 +1142,11 @@ class _Reader:
     # "and NP" repeats it), or None with the cursor unmoved.
     def _superlative(self, attach: QueryNode, rank: int = 1) -> tuple[QueryNode, _Repeat | None] | None:
         turned = self.i > 0 and self.words[self.i - 1] in _TURN_VERBS
+        height = {"high": "highest", "low": "lowest"}.get(self.words[self.i])
+        if height is not None and self._relation_ahead(self.i + 1 + self._at_word(self.i + 1, "up", "down")):
+            self.i += 1 + self._at_word(self.i + 1, "up", "down")  # "the lamp high (up) on the wall"
+            self._add(self.top or attach, height, None, "superlative")
+            return attach, None
         for pattern, fixed in lx.SUPERLATIVE_PHRASES:
             end = lx.match_pattern(pattern, self.words, self.i)
             if end is None or (turned and self.words[self.i] == "away"):
@@ -2114,6 +2119,8 @@ class _Reader:
         if word in lx.ABSTRACT_VERB_FORMS and name:  # "Luffy dislikes", whatever the tagger says
             return False
         previous = self.toks[name[-1]] if name else None
+        if name and word in {"high", "low", "far"} and self._relation_ahead(i + 1 + self._at_word(i + 1, "up", "down")):
+            return False  # "the lamp high on the wall", "the chair far left of the desk": where, not a name
         if name and word in _COUNTING and self._direction_at(i) is not None:
             return False  # "the second stool counting from the left"
         if name and word in lx.ORDINAL_WORDS and self._ranks_after(i):
@@ -2276,6 +2283,10 @@ class _Reader:
             return "agent"
         nouns = _dictionary()[0]
         proper = all(t.title and (t.tag in {"NNP", "NNPS"} or t.word not in nouns) for t in name)
+        last = name[-1]
+        plural_noun = last.tag in {"NNS", "NNPS"} and last.lemma in nouns | self.vocab.objects
+        if proper and (plural_noun or (last.word.endswith("s") and last.word[:-1] in self.vocab.objects)):
+            return "object"  # "below Windows": a capitalised plural of a noun is that thing, not a person
         if proper and (not name[0].initial or text not in nouns) and not (determined and text in nouns):
             return "agent"  # "next to Bob", "Zoro's mug"; not "the Towel"
         return "object"

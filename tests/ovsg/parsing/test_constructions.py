@@ -712,6 +712,11 @@ def test_on_the_right_to_is_right_of(parser: OfflineParser) -> None:
         # a capital after a determiner is a kind, not a person; a person after a noun the tagger misreads
         ("the Towel by the Toilet", "target @ towel; towel -- by -- toilet"),
         ("the chair next to Bob", "target @ chair; chair -- next to -- bob {agent}"),
+        ("the mug below Shelves", "target @ mug; mug -- below -- shelf"),
+        # "high" or "low" before the thing's place says where it is among its kind, not what it is called
+        ("the lamp high on the wall", "target @ lamp; lamp -- highest [superlative]; lamp -- on -- wall"),
+        ("the lamp is high", "target @ lamp (high)"),
+        ("the crate far left of the door", "target @ crate; crate -- left of -- door"),
         ("the mug Anna likes", "target @ mug; anna {agent} -- like [abstract] -- mug"),
         # how a thing is turned is not where it is; the ones it is picked from are no anchor; what it is made of
         ("the armchair is facing to the right. it is by the lamp.", "target @ armchair; armchair -- by -- lamp"),
