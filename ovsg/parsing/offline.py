@@ -1888,9 +1888,9 @@ class _Reader:
             return None
         name, skipped_superlative = self._run_on_to_scene_name(name)
         superlative = superlative or skipped_superlative
-        collective = [k for k in range(len(name) - 2) if self.words[name[k]] in lx.COLLECTIVE_NOUNS]
+        collective = [k for k in range(len(name) - 2) if self._collective_at(name[k])]
         labels = {self._name_text(name, singular) for singular in (True, False)}
-        group = self.words[name[-1]] in lx.COLLECTIVE_NOUNS and not labels & self.vocab.objects  # "the row"
+        group = self._collective_at(name[-1]) and not labels & self.vocab.objects  # "the row"
         if collective and self.words[name[collective[0] + 1]] == "of" and not labels & self.vocab.objects:
             name, count, group = name[collective[0] + 2 :], max(count, 2), True  # "the (diagonal) row of tables"
             if len(name) > 1 and self.words[name[0]] in lx.NUMBER_WORDS:
@@ -1980,7 +1980,7 @@ class _Reader:
                     None,
                 )
                 return [*kept, *range(start, j + 1)], superlative
-            of_group = word == "of" and self.words[j - 1] in lx.COLLECTIVE_NOUNS  # "lone set of doors"
+            of_group = word == "of" and self._collective_at(j - 1)  # "lone set of doors"
             if not of_group and (
                 self._tag_at(j) in _RUN_ON_STOPS or word in _RUN_ON_STOP_WORDS or self._relation_ahead(j)
             ):
@@ -2098,7 +2098,7 @@ class _Reader:
     def _name_word(self, i: int, name: list[int]) -> bool:
         """Whether token ``i`` continues the name being read."""
         tok, word = self.toks[i], self.words[i]
-        if not name and word in lx.COLLECTIVE_NOUNS and self._at_word(i + 1, "of"):
+        if not name and self._collective_at(i) and self._at_word(i + 1, "of"):
             return True  # "the set of sinks" ("set" is also a placement verb)
         if name and tok.joined and word[:1].isalnum():
             return True  # "side-by-side doors": a hyphenated word is one word
@@ -2134,7 +2134,8 @@ class _Reader:
         if word == "of":  # "bottle of water"
             heads = lx.CONTAINER_NOUNS | lx.COLLECTIVE_NOUNS
             after = i + 1 + (self.words[i + 1] in lx.NUMBER_WORDS if i + 1 < len(self.words) else 0)
-            return previous is not None and previous.word in heads and self._noun_at(after, False)
+            head = previous is not None and (previous.word in heads or previous.lemma in heads)
+            return head and self._noun_at(after, False)
         if previous is not None and previous.word == "of" and word in lx.NUMBER_WORDS:
             return True  # "the set of three sinks"
         if previous is not None and previous.word == "of":
@@ -2360,6 +2361,12 @@ class _Reader:
 
     def _clause_ends(self, i: int) -> bool:
         return i >= len(self.toks) or self.words[i] in _SENTENCE_END | {",", "and"} | lx.POLITE
+
+    def _collective_at(self, i: int) -> bool:
+        """Whether token ``i`` is a collective noun, in either number ("a row", "two sets of doors")."""
+        return i < len(self.toks) and (
+            self.words[i] in lx.COLLECTIVE_NOUNS or self.toks[i].lemma in lx.COLLECTIVE_NOUNS
+        )
 
     def _at_word(self, i: int, *words: str) -> bool:
         return i < len(self.toks) and self.words[i] in words

@@ -52,6 +52,7 @@ def check(parser: OfflineParser, text: str, expected: str) -> None:
         # a generic noun names nothing: what follows the copula does
         ("the object is a green mat. it is by the door.", "target @ mat (green); mat (green) -- by -- door"),
         ("the item you are looking for is a kettle.", "target @ kettle"),
+        ("the red stools by the bar. that is the option.", "target @ stool (red); stool (red) -- by -- bar"),
     ],
 )
 def test_what_an_entity_is_like(parser: OfflineParser, text: str, expected: str) -> None:
@@ -575,6 +576,8 @@ def test_parts_and_qualities_describe_the_entity(parser: OfflineParser, text: st
             "target @ stool; stool -- leftmost [superlative]; stool -- closest to [superlative] -- bar",
         ),
         ("the stool in a row of stools by the bar", "target @ stool; stool -- by -- bar"),
+        ("the rows of stools by the bar", "target @ stool; stool -- by -- bar"),
+        ("two sets of glass doors on the wall", "target @ door (glass); door (glass) -- on -- wall"),
         ("the stool NOT butted up against the bar", "target @ stool; stool -- !against -- bar"),
         (
             "the cup on top of the ones by the sink",
