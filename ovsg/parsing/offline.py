@@ -1298,11 +1298,11 @@ class _Reader:
                 self._add(node, "in" if attach.type == "region" else "near", attach, negated=negated)
             return attach, None
         while (
-            self._at_word(self.i, *lx.GLUE, *lx.INTENSIFIERS)
+            (self._at_word(self.i, *lx.GLUE, *lx.INTENSIFIERS) or self._participle_before_place(self.i))
             and self._spatial_at(self.i) is None
             and lx.match_pattern(_ITS_DIRECTION, self.words, self.i) is None
         ):
-            self.i += 1  # "a mirror mounted on top", "three chairs directly behind it"
+            self.i += 1  # "a mirror mounted on top", "three chairs directly behind it", "a map drawn on it"
         its = lx.match_pattern(_ITS_DIRECTION, self.words, self.i)
         if its is not None:  # "with a gray chair to its right", "has a table on its left side"
             self.last_with = self._side_named(self.i, its)
@@ -1351,7 +1351,8 @@ class _Reader:
         if end is None or self._noun_at(end, allow_one=False):
             return None  # "by the stand alone desk": a kind of desk
         self.i = end
-        self._add(_other(attach), "near", attach, negated=True)
+        alone = self.top or attach  # "the trash can farthest from the door by itself": the trash can is
+        self._add(_other(alone), "near", alone, negated=True)
         return attach, None
 
     def _dressed(self, attach: QueryNode) -> tuple[QueryNode, _Repeat | None] | None:
@@ -1511,6 +1512,9 @@ class _Reader:
         if phrase == "facing" and anchor.name in lx.FACING_DIRECTIONS:
             self.unread.append(f"'facing {anchor.name}': an orientation, which the graph cannot state")
             return attach, None
+        top = self.top or attach
+        if anchor.name == f"other {top.name}" and attach.name != top.name:
+            attach = top  # "the pillow on the shelf that is next to the other pillows": the pillow is, not the shelf
         self.last_relation = (attach, phrase)
         self._add(attach, phrase, anchor, negated=negated)
         return self._next_attach(attach, anchor), (attach, phrase, False)
@@ -1708,8 +1712,15 @@ class _Reader:
                 if node.key != subject.key:
                     return node
             return None
+        if self._at_word(self.i, "where") and self._noun_phrase_ahead(self.i + 1):
+            self.i += 1  # "near where the box is (located)": near the box
+            node = self._anchor(subject)
+            if self._at_word(self.i, "is", "are", "was", "were"):
+                self.i += 1 + (self._tag_at(self.i + 1) in {"VBN", "VBG"})
+            return node
         other = self._longest(_ANOTHER, self.i)
-        if other is not None and not self._noun_at(other, allow_one=True):
+        counted = other is not None and self._at_word(other, *lx.NUMBER_WORDS)  # "the other three pillows"
+        if other is not None and not self._noun_at(other + counted, allow_one=True):
             self.i = other  # "the desk that sits next to another": another desk
             return _other(QueryNode(subject.name, subject.type))
         mention = self._noun_phrase()
@@ -2361,6 +2372,12 @@ class _Reader:
 
     def _clause_ends(self, i: int) -> bool:
         return i >= len(self.toks) or self.words[i] in _SENTENCE_END | {",", "and"} | lx.POLITE
+
+    def _participle_before_place(self, i: int) -> bool:
+        """Whether token ``i`` is a participle of how a thing is put where the next words say ("drawn on it")."""
+        return self._tag_at(i) in {"VBN", "VBG"} and (
+            self._spatial_at(i + 1) is not None or lx.match_pattern(_ITS_DIRECTION, self.words, i + 1) is not None
+        )
 
     def _collective_at(self, i: int) -> bool:
         """Whether token ``i`` is a collective noun, in either number ("a row", "two sets of doors")."""

@@ -226,6 +226,10 @@ def test_relation_words(parser: OfflineParser, text: str, expected: str) -> None
         ),
         ("the lamp that is alone", "target @ lamp; other lamp -- !near -- lamp"),
         ("the correct box is the one by itself", "target @ box; other box -- !near -- box"),
+        (
+            "the crate farthest from the door by itself",
+            "target @ crate; crate -- farthest from [superlative] -- door; other crate -- !near -- crate",
+        ),
         ("the jar not contained in a crate", "target @ jar; jar -- !in -- crate"),
         # an adverb between "not" and the relation
         ("the jar not directly under the tap", "target @ jar; jar -- !under -- tap"),
@@ -577,6 +581,11 @@ def test_parts_and_qualities_describe_the_entity(parser: OfflineParser, text: st
         ),
         ("the stool in a row of stools by the bar", "target @ stool; stool -- by -- bar"),
         ("the rows of stools by the bar", "target @ stool; stool -- by -- bar"),
+        # a relation to the others of the target's kind is the target's, wherever the chain has got to
+        (
+            "the mug on the shelf that is next to the other three mugs",
+            "target @ mug; mug -- on -- shelf; mug -- next to -- other mug",
+        ),
         ("two sets of glass doors on the wall", "target @ door (glass); door (glass) -- on -- wall"),
         ("the stool NOT butted up against the bar", "target @ stool; stool -- !against -- bar"),
         (
@@ -709,6 +718,9 @@ def test_on_the_right_to_is_right_of(parser: OfflineParser) -> None:
         ("the back of the sofa is against the wall", "target @ sofa; sofa -- against -- wall"),
         ("a red sofa. the side of it is by the window.", "target @ sofa (red); sofa (red) -- by -- window"),
         # verbs of place
+        # how a thing is put, then where; "where X is" is X
+        ("the board has a map drawn on it", "target @ board; map -- on -- board"),
+        ("the stool near where the crate is kept", "target @ stool; stool -- near -- crate"),
         ("the stool sits before the bar", "target @ stool; stool -- in front of -- bar"),
         ("the stools surrounding the bar", "target @ stool; stool -- around -- bar"),
         ("the cabinets lining the wall", "target @ cabinet; cabinet -- along -- wall"),
