@@ -42,7 +42,7 @@ from ovsg.scorers.graph_scorers import context_likelihood, likelihood
 from ovsg.scorers.match_table import negated_pairs
 from ovsg.spatial.frames import WORLD_LOOK, look_for_anchor, look_for_anchor_or_viewer, to_frame
 from ovsg.spatial.keywords import UnknownPhraseError
-from ovsg.spatial.parts import part_distance, part_word
+from ovsg.spatial.parts import part_distance, part_word, phrase_part
 from ovsg.spatial.rules import between_fraction
 from ovsg.spatial.scorer import SpatialScorer, is_comparative, pragmatic_log_prior
 from ovsg.spatial.superlatives import goodness, read_superlative
@@ -228,7 +228,9 @@ class Grounder:
         view = walk.viewpoint
         faced = view is not None and view.position is None and view.facing in neighbour.nodes
         try:
-            if part is not None:
+            if part is not None and part[1] is branch.children[0]:  # the whole is the relation's own entity
+                found = self._with_context(self._part_pairs(neighbour, nodes, *part), walk)
+            elif part is not None:
                 found = self._part_pairs(neighbour, nodes, *part)
             else:
                 found = self._with_context(self._edge_pairs(neighbour, nodes, walk.look, faced, fitting), walk)
@@ -243,13 +245,19 @@ class Grounder:
     def _part_relation(self, branch: Branch, walk: _TreeWalk) -> tuple[str, QueryNode | None] | None:
         """(part, whole) when a relation places its parent at a part of something ("in the corner of the room").
 
-        The relation's entity must be named by a part word (``ovsg.spatial.parts``) that no scene
-        node resembles; its whole is what the part's own relation names ("corner -- in -- room"),
-        else None (the room the parent is in).
+        Either the phrase ends in a part ("at the end of", ``ovsg.spatial.parts.phrase_part``) and the
+        whole is the relation's entity; or the entity is named by a part word that no scene node
+        resembles ("corner -- in -- room") and the whole is what the part's own relation names, else
+        None (the room the parent is in). On the development sets at cce77aa, reading the phrases'
+        parts so (before, the spatial scorer read "at the end of" as "near"): Nr3D 68.86 -> 70.27,
+        ScanRefer 64.9 -> 65.3, 15 and 6 sentences gained, 0 and 1 lost.
         """
         if not self.config.uses("entity_parts") or branch.edge.type != "spatial" or len(branch.children) != 1:
             return None
         child = branch.children[0]
+        said = phrase_part(branch.edge.phrase)
+        if said is not None and branch.parent_is_subject:
+            return said, child  # "at the end of the table", "in the corner of the room": that part of it
         part = part_word(child.name)
         if not branch.parent_is_subject or part is None or self._in_scene(child):
             return None

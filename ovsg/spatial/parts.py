@@ -60,3 +60,21 @@ def part_distance(part: str, subject: np.ndarray, whole: np.ndarray) -> np.ndarr
         return to_bound.min(axis=1) + outside
     long_axis = np.argmax(hi - lo, axis=1)  # the ends cut the long axis
     return to_bound[np.arange(len(p)), long_axis] + outside
+
+
+#: Part words a relation's phrase may end in ("at the head of the table"), with the part each names.
+PHRASE_PARTS = {**PART_WORDS, "head": "end", "foot": "end"}
+#: Words that make a phrase's part a direction or a distance ("the left side of", "the far end of").
+_NOT_A_PART = frozenset({"left", "right", "front", "back", "top", "bottom", "far", "near", "other", "opposite", "same"})
+
+
+def phrase_part(phrase: str) -> str | None:
+    """The part a relation phrase puts its subject at ("at the corner of" -> "corner"), else None.
+
+    Only a phrase that ends in "<part> of" with no direction in it: "on the left side of the bed"
+    is a side picked by direction, read by the spatial scorer.
+    """
+    words = phrase.lower().split()
+    if len(words) < 3 or words[-1] != "of" or _NOT_A_PART & set(words):
+        return None
+    return PHRASE_PARTS.get(words[-2])

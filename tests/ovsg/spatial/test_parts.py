@@ -9,7 +9,7 @@ from ovsg.grounding.config import GroundingConfig
 from ovsg.grounding.engine import Grounder
 from ovsg.query.dsl import parse_dsl
 from ovsg.scenes.scene_file import parse_scene
-from ovsg.spatial.parts import part_distance, part_word
+from ovsg.spatial.parts import part_distance, part_word, phrase_part
 
 ROOM = np.array([0.0, 0.0, 0.0, 4.0, 2.0, 3.0])  # 4 m along x, 2 m along y
 
@@ -47,13 +47,19 @@ def test_part_words_read_the_head_noun():
         part_distance("top", at(1, 1), ROOM[None])
 
 
+def test_phrase_parts_are_parts_unless_a_direction_picks_them():
+    phrases = ("at the end of", "in the corner of", "at the head of", "on one side of", "on the left side of")
+    assert [phrase_part(p) for p in phrases] == ["end", "corner", "end", "side", None]
+    assert [phrase_part(p) for p in ("at the far end of", "next to", "in front of", "on top of")] == [None] * 4
+
+
 def box(cx: float, cy: float, sx: float, sy: float, sz: float) -> dict:
     return {"center": [cx, cy, sz / 2], "size": [sx, sy, sz]}
 
 
 @pytest.fixture(scope="module")
 def study(encoders):
-    """A 6 x 4 m room: a chair in its north-east corner, one in the middle, one by the desk's end."""
+    """A 6 x 4 m room: a chair in its north-east corner, one in the middle, one by the desk's end, one by its side."""
     doc = {
         "format": "ovsg-scene",
         "version": 1,
@@ -64,6 +70,7 @@ def study(encoders):
             {"id": 2, "label": "chair", "box": box(3.0, 2.0, 0.5, 0.5, 0.9)},
             {"id": 3, "label": "chair", "box": box(0.6, 1.2, 0.5, 0.5, 0.9)},  # at the desk's west end
             {"id": 4, "label": "desk", "box": box(1.8, 1.2, 1.6, 0.7, 0.75)},
+            {"id": 5, "label": "chair", "box": box(1.8, 0.45, 0.5, 0.5, 0.9)},  # at the desk's south side
         ],
     }
     return parse_scene(doc, source="study.json").build(encoders)
@@ -77,6 +84,11 @@ def study(encoders):
         ("target @ chair; chair -- in -- middle; middle -- of -- study {region}", 2),
         ("target @ chair; chair -- at -- end; end -- of -- desk", 3),
         ("target @ chair; chair -- !in -- corner", 2),
+        # a phrase that ends in a part ("at the end of") places the subject at that part of its entity
+        ("target @ chair; chair -- at the end of -- desk", 3),
+        ("target @ chair; chair -- at the head of -- desk", 3),
+        ("target @ chair; chair -- in the corner of -- study {region}", 1),
+        ("target @ chair; chair -- in the middle of -- study {region}", 2),
     ],
 )
 def test_relations_to_parts_ground(study, query, chair):
