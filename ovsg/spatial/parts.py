@@ -65,16 +65,21 @@ def part_distance(part: str, subject: np.ndarray, whole: np.ndarray) -> np.ndarr
 #: Part words a relation's phrase may end in ("at the head of the table"), with the part each names.
 PHRASE_PARTS = {**PART_WORDS, "head": "end", "foot": "end"}
 #: Words that make a phrase's part a direction or a distance ("the left side of", "the far end of").
-_NOT_A_PART = frozenset({"left", "right", "front", "back", "top", "bottom", "far", "near", "other", "opposite", "same"})
+_NOT_A_PART = frozenset(
+    {"left", "right", "front", "back", "top", "bottom", "upper", "lower", "far", "other", "opposite", "same"}
+)
+#: Words a phrase that places a subject at a part opens with ("at", "in the corner of", "above the middle
+#: of": parts are of the footprint); others relate it to the part in their own way ("across from the foot of").
+_AT_WORDS = frozenset({"at", "on", "in", "into", "by", "near", "next", "above", "over", "under", "underneath", "below"})
 
 
 def phrase_part(phrase: str) -> str | None:
     """The part a relation phrase puts its subject at ("at the corner of" -> "corner"), else None.
 
-    Only a phrase that ends in "<part> of" with no direction in it: "on the left side of the bed"
-    is a side picked by direction, read by the spatial scorer.
+    Only a phrase that places ("at", "in", "on", ...) and ends in "<part> of", with no direction in
+    it: "on the left side of the bed" is a side picked by direction, read by the spatial scorer.
     """
     words = phrase.lower().split()
-    if len(words) < 3 or words[-1] != "of" or _NOT_A_PART & set(words):
+    if len(words) < 3 or words[-1] != "of" or words[0] not in _AT_WORDS or _NOT_A_PART & set(words):
         return None
     return PHRASE_PARTS.get(words[-2])

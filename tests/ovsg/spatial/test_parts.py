@@ -50,7 +50,8 @@ def test_part_words_read_the_head_noun():
 def test_phrase_parts_are_parts_unless_a_direction_picks_them():
     phrases = ("at the end of", "in the corner of", "at the head of", "on one side of", "on the left side of")
     assert [phrase_part(p) for p in phrases] == ["end", "corner", "end", "side", None]
-    assert [phrase_part(p) for p in ("at the far end of", "next to", "in front of", "on top of")] == [None] * 4
+    others = ("at the far end of", "in front of", "on top of", "across from the foot of")
+    assert [phrase_part(p) for p in others] == [None] * 4
 
 
 def box(cx: float, cy: float, sx: float, sy: float, sz: float) -> dict:
