@@ -1515,6 +1515,8 @@ class _Reader:
         top = self.top or attach
         if anchor.name == f"other {top.name}" and attach.name != top.name:
             attach = top  # "the pillow on the shelf that is next to the other pillows": the pillow is, not the shelf
+        if self._at_word(save, "with") and self._at_word(save + 1, "its", "their"):
+            attach = top  # "the chair at the table with its back to the wall": the chair's back
         self.last_relation = (attach, phrase)
         self._add(attach, phrase, anchor, negated=negated)
         return self._next_attach(attach, anchor), (attach, phrase, False)

@@ -718,6 +718,11 @@ def test_on_the_right_to_is_right_of(parser: OfflineParser) -> None:
         ("the back of the sofa is against the wall", "target @ sofa; sofa -- against -- wall"),
         ("a red sofa. the side of it is by the window.", "target @ sofa (red); sofa (red) -- by -- window"),
         # verbs of place
+        # "with its back to" is said of the thing described, wherever the chain has got to
+        (
+            "a stool. it is at the corner of the bar with its back to the wall.",
+            "target @ stool; stool -- at the corner of -- bar; stool -- near -- wall",
+        ),
         # how a thing is put, then where; "where X is" is X
         ("the board has a map drawn on it", "target @ board; map -- on -- board"),
         ("the stool near where the crate is kept", "target @ stool; stool -- near -- crate"),
