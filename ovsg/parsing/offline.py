@@ -1711,8 +1711,8 @@ class _Reader:
             if self.later and self.target is not None and subject.key != self.target.key:
                 return self.target  # a later sentence is about the target: "There is a lamp behind it."
             for node in reversed(self.mentions):
-                if node.key != subject.key:
-                    return node
+                if node.key != subject.key and (node.type != "agent" or self.words[self.i - 1] != "it"):
+                    return node  # "it" is never a person ("a man with a red shirt on it": the armchair)
             return None
         if self._at_word(self.i, "where") and self._noun_phrase_ahead(self.i + 1):
             self.i += 1  # "near where the box is (located)": near the box

@@ -738,6 +738,16 @@ def test_on_the_right_to_is_right_of(parser: OfflineParser) -> None:
         ("the lamp is high", "target @ lamp (high)"),
         ("the crate far left of the door", "target @ crate; crate -- left of -- door"),
         ("the mug Anna likes", "target @ mug; anna {agent} -- like [abstract] -- mug"),
+        # "it" is never a person; "the scene" is the room shown
+        (
+            "the mug on the shelf by Anna, left of it",
+            "target @ mug; mug -- on -- shelf; shelf -- by -- anna {agent}; mug -- left of -- shelf",
+        ),
+        ("the crate on the left of the scene", "target @ crate; crate -- on the left of -- scene {region}"),
+        (
+            "if you stood at the door, the stool on the left",
+            "target @ stool; stool -- leftmost [superlative]; view @ door",
+        ),
         # how a thing is turned is not where it is; the ones it is picked from are no anchor; what it is made of
         ("the armchair is facing to the right. it is by the lamp.", "target @ armchair; armchair -- by -- lamp"),
         ("the stool is the leftmost one out of the four stools", "target @ stool; stool -- leftmost [superlative]"),
