@@ -2298,7 +2298,7 @@ class _Reader:
         nouns = _dictionary()[0]
         proper = all(t.title and (t.tag in {"NNP", "NNPS"} or t.word not in nouns) for t in name)
         last = name[-1]
-        plural_noun = last.tag in {"NNS", "NNPS"} and last.lemma in nouns | self.vocab.objects
+        plural_noun = last.tag in {"NNS", "NNPS"} and (last.lemma in nouns or last.lemma in self.vocab.objects)
         if proper and (plural_noun or (last.word.endswith("s") and last.word[:-1] in self.vocab.objects)):
             return "object"  # "below Windows": a capitalised plural of a noun is that thing, not a person
         if proper and (not name[0].initial or text not in nouns) and not (determined and text in nouns):
