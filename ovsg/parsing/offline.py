@@ -138,7 +138,7 @@ class _Mention:
     pointed: bool = False  # "this desk": a demonstrative, which points at the target
     group: bool = False  # "a row of chairs", "the pile": a group, named by a collective noun
     anchor_rank: int = 1  # "the second bin behind the chair": the rank by closeness to the next anchor
-    none: bool = False  # "there is no dispenser above it": what is said of it is denied
+    denied: bool = False  # "there is no dispenser above it": what is said of it is denied
 
 
 @PARSERS.register("offline")
@@ -349,27 +349,26 @@ class _Reader:
         if self.target is None:
             self._fall_back()
         self._pointed_target()
-        self._deny_what_is_not_there()
         if self.target is None:
             raise ValueError(
                 f"could not find what to look for in {excerpt(self.text)}: it names no object, agent or region to "
                 "ground; say e.g. 'the chair closest to the door'"
             )
+        self._deny_what_is_not_there(self.target)
         content = [t.text for t in self.ignored if t.tag[:2] in {"NN", "JJ", "VB"}]
         unread = [*self.unread, *(f"word '{w}'" for w in content)]
         if unread:
             log.warning("offline parser: could not read %s of %s", clip("; ".join(unread)), excerpt(self.text))
         return ParsedQuery(self._grown_graph(), tuple(unread))
 
-    def _deny_what_is_not_there(self) -> None:
+    def _deny_what_is_not_there(self, target: QueryNode) -> None:
         """ "There is no sofa along the wall behind this desk": no such sofa is behind the target. What is
         said of a thing brought in with "no" is denied: its relation to the target where it has one (what
         else it is said to be describes it), else all of its relations."""
-        target = self.target.name if self.target is not None else None
         for node in self.denied:
-            own = [k for k, e in enumerate(self.edges) if e.subject == node and e.object is not None]
-            to_target = [k for k in own if (anchor := self.edges[k].object) is not None and anchor.name == target]
-            for k in to_target or own:
+            own = [(k, e.object) for k, e in enumerate(self.edges) if e.subject == node and e.object is not None]
+            to_target = [k for k, anchor in own if anchor.name == target.name]
+            for k in to_target or [k for k, _ in own]:
                 self.edges[k] = replace(self.edges[k], negated=True)
 
     def _pointed_target(self) -> None:
@@ -1082,10 +1081,10 @@ class _Reader:
             return False
         place = self._noun_phrase()
         part = place.node.name.split()[-1] if place is not None else ""
-        if part not in lx.ENTITY_PARTS | {"edge", "side", "corner", "end"}:
+        if part not in _PLACES_ON_AN_ENTITY:
             self.i = save
             return False
-        return part in lx.MINOR_PARTS | {"edge"}
+        return part in _PARTS_WITH_OWN_COLOUR
 
     def _viewer_clause_at(self, i: int) -> bool:
         """ "when facing", "if you are standing at", ", facing": a viewer clause inside the description."""
@@ -1142,9 +1141,9 @@ class _Reader:
     # "and NP" repeats it), or None with the cursor unmoved.
     def _superlative(self, attach: QueryNode, rank: int = 1) -> tuple[QueryNode, _Repeat | None] | None:
         turned = self.i > 0 and self.words[self.i - 1] in _TURN_VERBS
-        height = {"high": "highest", "low": "lowest"}.get(self.words[self.i])
-        if height is not None and self._relation_ahead(self.i + 1 + self._at_word(self.i + 1, "up", "down")):
-            self.i += 1 + self._at_word(self.i + 1, "up", "down")  # "the lamp high (up) on the wall"
+        height, placed = _HEIGHT_SUPERLATIVES.get(self.words[self.i]), self._where_word_end(self.i)
+        if height is not None and placed is not None:
+            self.i = placed  # "the lamp high (up) on the wall"
             self._add(self.top or attach, height, None, "superlative")
             return attach, None
         for pattern, fixed in lx.SUPERLATIVE_PHRASES:
@@ -1743,7 +1742,7 @@ class _Reader:
         """Read a noun phrase at the cursor and move past it; None (cursor unmoved) when there is none."""
         i, n = self.i, len(self.toks)
         count, superlative, least, possessive_verb, other, rank, ordinal_at = 1, None, False, None, False, 1, -1
-        anchor_rank, none = 1, False
+        anchor_rank, denied = 1, False
         places: tuple[str, ...] = ()
         pointed = False
         possessor: list[int] = []
@@ -1753,7 +1752,7 @@ class _Reader:
             if not name:
                 if (word in lx.DETERMINERS or tok.tag in {"DT", "PDT", "PRP$"}) and word != "one":
                     other = other or word in {"other", "another"}
-                    none = none or word == "no"
+                    denied = denied or word == "no"
                     pointed = pointed or word in {"this", "these"}
                     i += 1
                     continue
@@ -1925,7 +1924,7 @@ class _Reader:
                 name, rank = [ordinal_at, *name], 1
         node = self._node(name, role)
         if node.name in {"nothing", "none"}:  # "nothing on top of it": no object is
-            node, none = replace(node, name="object"), True
+            node, denied = replace(node, name="object"), True
         if other:  # "the other 2 doors": doors, not the one described
             node = _other(node)
         return _Mention(
@@ -1939,7 +1938,7 @@ class _Reader:
             pointed,
             group,
             anchor_rank,
-            none,
+            denied,
         )
 
     def _counted_modifier(self, i: int) -> bool:
@@ -2081,7 +2080,7 @@ class _Reader:
             self._add(mention.node, place, None, "superlative")
         if mention.anchor_rank > 1:
             self.anchor_rank = (mention.node, mention.anchor_rank)
-        if mention.none:
+        if mention.denied:
             self.denied.add(mention.node)
         word = mention.superlative
         if word is None:
@@ -2132,7 +2131,7 @@ class _Reader:
         if word in lx.ABSTRACT_VERB_FORMS and name:  # "Luffy dislikes", whatever the tagger says
             return False
         previous = self.toks[name[-1]] if name else None
-        if name and word in {"high", "low", "far"} and self._relation_ahead(i + 1 + self._at_word(i + 1, "up", "down")):
+        if name and self._where_word_end(i) is not None:
             return False  # "the lamp high on the wall", "the chair far left of the desk": where, not a name
         if name and word in _COUNTING and self._direction_at(i) is not None:
             return False  # "the second stool counting from the left"
@@ -2375,6 +2374,14 @@ class _Reader:
     def _clause_ends(self, i: int) -> bool:
         return i >= len(self.toks) or self.words[i] in _SENTENCE_END | {",", "and"} | lx.POLITE
 
+    def _where_word_end(self, i: int) -> int | None:
+        """Past "high", "low" or "far" (and "up" / "down") at ``i`` when a relation follows ("high up on the
+        wall"): a word of where a thing is, not of its name; else None."""
+        if not self._at_word(i, *_HEIGHT_SUPERLATIVES, "far"):
+            return None
+        end = i + 1 + self._at_word(i + 1, "up", "down")
+        return end if self._relation_ahead(end) else None
+
     def _participle_before_place(self, i: int) -> bool:
         """Whether token ``i`` is a participle of how a thing is put where the next words say ("drawn on it")."""
         return self._tag_at(i) in {"VBN", "VBG"} and (
@@ -2448,6 +2455,11 @@ _OTHER_TWO = lx.compile_pattern("the? other two|2 ones?")
 _PLACE_AMONG_KIND = re.compile(r"^(in|at|on) (the )?(very )?(middle|center|centre|top|bottom) of$")
 #: Words after an attribute that say what kind of attribute it was ("medium size", "brown coloured").
 _ATTRIBUTE_KIND_WORDS = frozenset({"size", "sized", "color", "colour", "colored", "coloured", "toned"})
+#: Where on an entity a colour may be ("with blue on the edges"), and the parts whose colour is their own.
+_PLACES_ON_AN_ENTITY = lx.ENTITY_PARTS | {"edge", "side", "corner", "end"}
+_PARTS_WITH_OWN_COLOUR = lx.MINOR_PARTS | {"edge"}
+#: "high" / "low" before where a thing is ("the lamp high on the wall"): its place among its kind.
+_HEIGHT_SUPERLATIVES = {"high": "highest", "low": "lowest"}
 #: Relations after an ordinal that hold the things counted ("the second drawer of the dresser"): no closeness.
 _HOLDING_WORDS = ("of", "in", "inside", "within", "on", "atop", "from")
 #: Phrases that say a thing is one of a group of its kind ("in a row of chairs"), and nothing more.
