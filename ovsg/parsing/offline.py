@@ -354,6 +354,11 @@ class _Reader:
                 f"could not find what to look for in {excerpt(self.text)}: it names no object, agent or region to "
                 "ground; say e.g. 'the chair closest to the door'"
             )
+        if self.target in self.denied:
+            raise ValueError(
+                f"could not find what to look for in {excerpt(self.text)}: it says what is not there, not what to "
+                "find; say e.g. 'the table with nothing on it'"
+            )
         self._deny_what_is_not_there(self.target)
         content = [t.text for t in self.ignored if t.tag[:2] in {"NN", "JJ", "VB"}]
         unread = [*self.unread, *(f"word '{w}'" for w in content)]

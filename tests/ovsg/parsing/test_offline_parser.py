@@ -213,6 +213,8 @@ def test_create_parser_by_name() -> None:
         ("???", "has no words"),
         ("asdf qwer", "no word of it .* is English"),
         ("the one on the left", "could not find what to look for"),
+        ("nothing", "says what is not there"),
+        ("there is no lamp by the door", "says what is not there"),
     ],
 )
 def test_text_that_names_nothing_is_a_clear_value_error(parser: OfflineParser, text: str, problem: str) -> None:
