@@ -619,11 +619,11 @@ class _Reader:
             if not (self._at_word(self.i, "and", ",") and self._spatial_at(self.i + 1) is not None):
                 break
             self.i += 1
-        self.i += self._at_word(self.i, ",")
-        if not relations or not self._at_word(self.i, *_INVERTED_COPULAS):
+        copula_end = self._inverted_copula_end(self.i)
+        if not relations or copula_end is None:
             self.i = save
             return False
-        self.i += 1
+        self.i = copula_end
         subject = self._noun_phrase()
         if subject is None or subject.node.name == "one":
             self.i = save
@@ -700,25 +700,38 @@ class _Reader:
         else:
             mention = self._noun_phrase()
             anchor = None if mention is None else self._resolve(mention.node)
-        if anchor is None or not self._at_word(self.i, *_INVERTED_COPULAS):
+        phrase = entry.phrase or lx.clean_spatial(self.words[save:end])
+        if mention is not None and mention.node.name in lx.ITS_DIRECTIONS and not mention.node.attributes:
+            # "in front, there is a chair", "on the left is a door": beside the target, not of a "front"
+            phrase, anchor, mention = lx.ITS_DIRECTIONS[mention.node.name], self.target, None
+        copula_end = self._inverted_copula_end(self.i)
+        if anchor is None:
             self.i = save
             return False
-        self.i += 1
+        self.i = copula_end or self.i
         subject = self._noun_phrase()
-        if subject is None:
-            self.i = save
+        seen = None if subject is None or copula_end else lx.match_pattern(_CAN_BE_SEEN, self.words, self.i)
+        if subject is None or not (copula_end or seen):
+            self.i = save  # "under it a sink can be seen": the subject, then how it is seen, with no copula
             return False
+        self.i = seen or self.i
         if mention is not None:
             self._after_noun_phrase(mention)  # only now: "on the leftmost side." states nothing of a side
         self._after_noun_phrase(subject)
-        self._add(subject.node, entry.phrase or lx.clean_spatial(self.words[save:end]), anchor)
+        self._add(subject.node, phrase, anchor)
         self._modifiers(subject.node)
         return True
+
+    def _inverted_copula_end(self, i: int) -> int | None:
+        """Past the copula of an inverted clause ("... is a lamp", "..., there is a lamp"), or None."""
+        i += self._at_word(i, ",")
+        i += self._at_word(i, "there") and self._at_word(i + 1, *_INVERTED_COPULAS)
+        return i + 1 if self._at_word(i, *_INVERTED_COPULAS) else None
 
     def _skip_fillers(self) -> None:
         """Drop the opening words of a command or question: "can you find", "go get me", "I think"."""
         while self.i < len(self.toks):
-            end = self._longest(lx.LEADING_FILLERS, self.i)
+            end = self._longest(lx.LEADING_FILLERS, self.i) if self._spatial_at(self.i) is None else None
             word = self.words[self.i]
             side = word in {"left", "right"} and (  # "right trash can", "facing the cabinets, right"
                 self._noun_at(self.i + 1, allow_one=True) or self._clause_ends(self.i + 1)
@@ -1165,15 +1178,15 @@ class _Reader:
             if self._at_word(end, "one") and self._at_word(end + 1, "to", "from"):
                 end += 2  # "the second closest one to the whiteboard"
             self.i = self._part_of_anchor_end(end)  # "closest to the foot of the bed": to the bed
-            sides = [w for w in self.words[end : self.i] if w in {"left", "right"}]
+            side = self._part_side(end)
             anchor = self._anchor(attach)
             if anchor is None:
                 self.unread.append(f"'{word}' compares distances, but nothing follows to measure from")
                 return attach, None
             phrase = f"{word} {lx.ANCHORED_SUPERLATIVES[word]}"
             self._add(attach, phrase, anchor, "superlative", rank=rank)
-            if sides:  # "closest to the left of the toilet": left of it, and the closest of those
-                self._add(attach, f"{sides[0]} of", anchor)
+            if side is not None:  # "closest to the left of the toilet": left of it, and the closest of those
+                self._add(attach, f"{side} of", anchor)
             return self._next_attach(attach, anchor), (attach, phrase, False)
         j = self.i + (self.words[self.i] == "the")
         if (
@@ -1187,6 +1200,10 @@ class _Reader:
             self._add(self.top or attach, lx.SUPERLATIVE_WORDS[self.words[j]], None, "superlative", rank=rank)
             return attach, None
         return None
+
+    def _part_side(self, start: int) -> str | None:
+        """The side a part of the anchor names, from ``start`` to the cursor ("the left side of"), or None."""
+        return next((w for w in self.words[start : self.i] if w in {"left", "right"}), None)
 
     def _orientation(self, start: int, end: int, word: str) -> bool:
         """ "The armchair is facing to the left": a place after a verb of turning says how a thing is turned,
@@ -1553,8 +1570,8 @@ class _Reader:
         if found is None:
             return None
         entry, end = found
-        if entry.alone is not None and self._noun_at(end, allow_one=False):
-            end = start + 1
+        if entry.alone is not None and self._noun_at(end, allow_one=False) and self.words[end - 1] not in {"of", "to"}:
+            end = start + 1  # (but "to the right of shirts": the noun is the anchor)
         return entry, entry.phrase or lx.clean_spatial(self.words[start:end]), end
 
     def _shared_anchor(self, attach: QueryNode) -> QueryNode | None:
@@ -1603,6 +1620,8 @@ class _Reader:
             return None
         start = self.i
         j = self.i + self._at_word(self.i, "the", "a", "an")
+        if self._at_word(j, "color", "colour") and self._at_word(j + 1 + self._at_word(j + 1, "of"), *lx.COLOUR_WORDS):
+            j += 1 + self._at_word(j + 1, "of")  # "it is the color black", "is the colour of white"
         attributes, j = self._attributes_at(j)
         if self._at_word(j, "one"):
             j += 1
@@ -1629,9 +1648,10 @@ class _Reader:
         while j < len(self.toks):
             word, tag = self.words[j], self.toks[j].tag
             if found and word in {"and", ",", "or"} and j + 1 < len(self.toks):
-                if not self._attributes_at(j + 1)[0]:
+                k = j + 1 + (word == "," and self._at_word(j + 1, "and", "or"))  # "small, square, and tan"
+                if not self._attributes_at(k)[0]:
                     break
-                j += 1
+                j = k
                 continue
             if word in lx.INTENSIFIERS or word in {"very", "quite", "pretty", "mostly", "all"}:
                 j += 1
@@ -1761,6 +1781,9 @@ class _Reader:
                     pointed = pointed or word in {"this", "these"}
                     i += 1
                     continue
+                if word == "similar" and self._noun_at(i + 1, allow_one=True):
+                    other, i = True, i + 1  # "to the left of a similar table": another of its kind
+                    continue
                 if word in lx.SUBJECTIVE_WORDS and self._noun_at(i + 1, allow_one=True):
                     i += 1  # "the correct bin", "the main table"
                     continue
@@ -1861,9 +1884,12 @@ class _Reader:
                 and name
                 and all(self._tag_at(k) == "JJ" or self.words[k] in lx.ATTRIBUTE_WORDS for k in name)
                 and not any(self._noun_like(k) and self.words[k] not in lx.ATTRIBUTE_WORDS for k in name)
-                and (self._tag_at(i + 1) == "JJ" or self._noun_at(i + 1, allow_one=True))
+                and (
+                    self._tag_at(listed := i + 1 + self._at_word(i + 1, "and", "or")) == "JJ"
+                    or self._noun_at(listed, True)
+                )
             ):
-                i += 1  # "the small, rainbow towel"
+                i = listed  # "the small, rainbow towel", "the big, brown, and round table"
                 continue
             if (
                 word in lx.SURFACE_WORDS
@@ -1988,6 +2014,8 @@ class _Reader:
             word = self.words[j]
             if self.toks[j].title and not self.toks[j].initial:
                 break  # "the mug Zoro likes": a name starts a clause
+            if lx.match_pattern(_CAN_BE_SEEN, self.words, j) is not None:
+                break  # "a handle can be seen": a modal, not a (trash) can
             if word in self.object_words and self._spatial_at(j) is None:
                 start = next((k for k in range(last + 1, j) if self._compound_at(k) == j + 1), j)
                 skipped = [*name, *range(last + 1, start)]
@@ -2101,10 +2129,13 @@ class _Reader:
             return
         if self._at_word(self.i, "to", "from", "of"):
             self.i += 1
-            self.i = self._part_of_anchor_end(self.i)  # "third from the head of the table"
+            start, self.i = self.i, self._part_of_anchor_end(self.i)  # "third from the head of the table"
+            side = self._part_side(start)
             anchor = self._anchor(mention.node)
             if anchor is not None:
                 self._add(mention.node, f"{word} {preposition}", anchor, "superlative", rank=mention.rank)
+                if side is not None:  # "the closest towel to the left of the toilet"
+                    self._add(mention.node, f"{side} of", anchor)
                 return
         stand = self.viewpoint.position if self.viewpoint is not None else None
         if stand is not None and stand.key != mention.node.key:
@@ -2115,6 +2146,8 @@ class _Reader:
     def _name_word(self, i: int, name: list[int]) -> bool:
         """Whether token ``i`` continues the name being read."""
         tok, word = self.toks[i], self.words[i]
+        if lx.match_pattern(_CAN_BE_SEEN, self.words, i) is not None:
+            return False  # "a handle can be seen", "a table can be seen": a modal, not a (trash) can
         if not name and self._collective_at(i) and self._at_word(i + 1, "of"):
             return True  # "the set of sinks" ("set" is also a placement verb)
         if name and tok.joined and word[:1].isalnum():
@@ -2169,6 +2202,8 @@ class _Reader:
         # unless the tagger took the noun for one ("where could the remote be")
         if self._modifiers_to_noun(i + 1) or (tok.tag == "JJ" and self._at_word(i + 1, "one")):
             return True
+        if tok.tag == "JJ" and self._listed_modifier(i):
+            return True  # "the big, brown, round table"
         return tok.tag == "JJ" and not any(self._noun_like(k) for k in name) and self._dictionary_noun(i)
 
     def _modifiers_to_noun(self, i: int) -> bool:
@@ -2180,6 +2215,16 @@ class _Reader:
             ly = tag == "RB" and word.endswith("ly")  # "swirly", tagged as an adverb
             if not (tag in _MODIFIER_TAGS or ly) or word in lx.SUPERLATIVE_WORDS or self._relation_ahead(j):
                 return False
+        return False
+
+    def _listed_modifier(self, i: int) -> bool:
+        """Whether the adjective at ``i`` opens a comma list of them before a noun ("big, brown(,) (and) round")."""
+        while self._at_word(i + 1, ","):
+            i += 2 + self._at_word(i + 2, "and", "or")
+            if i >= len(self.toks) or (self._tag_at(i) != "JJ" and self.words[i] not in lx.ATTRIBUTE_WORDS):
+                return False
+            if self._modifiers_to_noun(i + 1):
+                return True
         return False
 
     def _glue_names_thing(self, i: int, name: list[int]) -> bool:
@@ -2244,7 +2289,12 @@ class _Reader:
             or (j and self.toks[k].tag == "VBN" and self.toks[name[j - 1]].tag == "RB")
         )
         attributes, text = self._split_attributes(text, adjectives)
-        determined = name[0] > 0 and self.words[name[0] - 1] in lx.DETERMINERS
+        before = name[0] - 1  # "the Towel", "closest Towel": a kind, not a person
+        determined = before >= 0 and (
+            self.words[before] in lx.DETERMINERS
+            or self.words[before] in lx.SUPERLATIVE_WORDS
+            or self.toks[before].tag in {"JJ", "JJS", "JJR", "CD"}
+        )
         return QueryNode(text, self._type_of(text, [self.toks[k] for k in name], role, determined), attributes)
 
     def _split_attributes(self, text: str, adjectives: frozenset[str] = frozenset()) -> tuple[tuple[str, ...], str]:
@@ -2291,7 +2341,7 @@ class _Reader:
         return " ".join(words)
 
     def _type_of(self, text: str, name: list[_Tok], role: str | None, determined: bool = False) -> str:
-        """``determined``: the name comes after a determiner ("the Towel" names a kind, not a person)."""
+        """``determined``: the name comes after a determiner or modifier ("the Towel", "closest Towel" name a kind)."""
         known = self.vocab.type_of(text)
         if known is not None:
             return known
@@ -2454,7 +2504,9 @@ _BESIDE_IT = lx.compile_pattern(
     "directly|just|immediately|right? to|on|at|in its|the? " + "|".join(lx.ITS_DIRECTIONS) + " hand? side?"
 )
 #: Verbs that put the subject after a place ("to the left of the dresser is a tree").
-_INVERTED_COPULAS = ("is", "are", "sits", "stands", "sit", "stand", "lies", "hangs")
+_INVERTED_COPULAS = ("is", "are", "was", "were", "sits", "stands", "sit", "stand", "lies", "hangs")
+#: "(a sink) can (also) be seen": a thing presented, as "there is" does.
+_CAN_BE_SEEN = lx.compile_pattern("can|could|may|might also|clearly|easily? be seen|found|noticed|spotted|visible")
 _OTHER_TWO = lx.compile_pattern("the? other two|2 ones?")
 #: "in the middle of", "on top of", "at the bottom of": said of a thing among others of its kind, its place.
 _PLACE_AMONG_KIND = re.compile(r"^(in|at|on) (the )?(very )?(middle|center|centre|top|bottom) of$")

@@ -780,7 +780,49 @@ def test_on_the_right_to_is_right_of(parser: OfflineParser) -> None:
             "the mat closest to the left of the sink",
             "target @ mat; mat -- closest to [superlative] -- sink; mat -- left of -- sink",
         ),
+        (
+            "the closest mat to the right of the sink",
+            "target @ mat; mat -- closest to [superlative] -- sink; mat -- right of -- sink",
+        ),
+        ("the nearest Kettle to the stove", "target @ kettle; kettle -- nearest to [superlative] -- stove"),
     ],
 )
 def test_members_parts_and_placing_verbs(parser: OfflineParser, text: str, expected: str) -> None:
+    check(parser, text, expected)
+
+
+@pytest.mark.parametrize(
+    "text, expected",
+    [
+        # a later sentence that opens with a relation is about the target, whatever word opens it
+        (
+            "there is a green crate. to the right of the sofa.",
+            "target @ crate (green); crate (green) -- right of -- sofa",
+        ),
+        ("the crate. to the left of stools.", "target @ crate; crate -- left of -- stool"),
+        # a relation, its anchor, then ", there is" and what stands there
+        (
+            "a crate is by the sofa. to the right of it, there is a lamp.",
+            "target @ crate; crate -- by -- sofa; lamp -- right of -- crate",
+        ),
+        ("to the left of the sofa, there is a lamp", "target @ lamp; lamp -- left of -- sofa"),
+        ("the crate. to the left was a lamp.", "target @ crate; lamp -- left of -- crate"),
+        # a bare side is the target's side, not an anchor named "front"
+        (
+            "the crate is on the bench. in front, there is a stool.",
+            "target @ crate; crate -- on -- bench; stool -- in front of -- crate",
+        ),
+        # "can be seen" presents a thing as "there is" does; "can" there is no (trash) can
+        ("the sofa. a lamp can be seen behind the sofa.", "target @ sofa; lamp -- behind -- sofa"),
+        ("the sofa. behind it a lamp can also be seen.", "target @ sofa; lamp -- behind -- sofa"),
+        ("a kettle can be seen on the stove", "target @ kettle; kettle -- on -- stove"),
+        # colour said as a noun; adjectives listed with commas and "and"
+        ("the crate is the color green", "target @ crate (green)"),
+        ("the rug is small, square, and tan", "target @ rug (small, square, tan)"),
+        ("the big, brown, round rug", "target @ rug (big, brown, round)"),
+        # "a similar X" is another X
+        ("the crate is left of a similar crate", "target @ crate; crate -- left of -- other crate"),
+    ],
+)
+def test_openings_and_presented_things(parser: OfflineParser, text: str, expected: str) -> None:
     check(parser, text, expected)
