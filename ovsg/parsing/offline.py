@@ -422,7 +422,7 @@ class _Reader:
         shortened = target.name.endswith(" " + node.name) or (
             target.name.startswith(node.name + " ") and bool(self.vocab.objects) and node.name not in self.vocab.objects
         )  # "the counter" for the kitchen counter; "the wardrobe" for the wardrobe closet, not "the tv" for a tv stand
-        if node.name != target.name and not (merge and shortened):
+        if node.name.replace(" ", "") != target.name.replace(" ", "") and not (merge and shortened):
             return False  # an anchor "the table" is not the end table, a later "The table is ..." is
         have = {*target.attributes, *self.grown.get(target.key, ())}
         return set(node.attributes) <= have or (merge and not have)
@@ -710,7 +710,9 @@ class _Reader:
             return False
         self.i = copula_end or self.i
         subject = self._noun_phrase()
-        seen = None if subject is None or copula_end else lx.match_pattern(_CAN_BE_SEEN, self.words, self.i)
+        seen = None
+        if subject is not None and not copula_end:
+            seen = lx.match_pattern(_CAN_BE_SEEN, self.words, self.i) or lx.match_pattern(_IS_THERE, self.words, self.i)
         if subject is None or not (copula_end or seen):
             self.i = save  # "under it a sink can be seen": the subject, then how it is seen, with no copula
             return False
@@ -1616,7 +1618,7 @@ class _Reader:
             assert material is not None  # a noun is ahead
             self._grow(attach, (*material.node.attributes, material.node.name))
             return attach, None
-        if self.i == 0 or self.words[self.i - 1] not in _COPULAS:
+        if self.i == 0 or not (self.words[self.i - 1] in _COPULAS or self._its_for_it_is(self.i - 1)):
             return None
         start = self.i
         j = self.i + self._at_word(self.i, "the", "a", "an")
@@ -1641,6 +1643,10 @@ class _Reader:
         self.i = lx.match_pattern(_IN_COLOUR, self.words, j) or j
         self._grow(attach, attributes)
         return attach, None
+
+    def _its_for_it_is(self, i: int) -> bool:
+        """Whether "its" at ``i`` opens a sentence and is written for "it's" ("its white and silver")."""
+        return self.words[i] == "its" and (i == 0 or self.words[i - 1] in _SENTENCE_END)
 
     def _attributes_at(self, j: int) -> tuple[list[str], int]:
         """Adjectives at ``j`` ("white and cube-shaped", "dark blue", "square shaped") and where they end."""
@@ -2272,9 +2278,6 @@ class _Reader:
 
     def _node(self, name: list[int], role: str | None) -> QueryNode:
         text = self._name_text(name, singular=True)
-        as_written = self._name_text(name, singular=False)
-        if as_written != text and as_written in self.vocab.objects:
-            text = as_written  # the scene's own label is plural ("kitchen cabinets", "books")
         adjectives = frozenset(
             self.words[k]
             for k in name
@@ -2289,6 +2292,9 @@ class _Reader:
             or (j and self.toks[k].tag == "VBN" and self.toks[name[j - 1]].tag == "RB")
         )
         attributes, text = self._split_attributes(text, adjectives)
+        as_written = self._split_attributes(self._name_text(name, singular=False), adjectives)[1]
+        if as_written != text and as_written in self.vocab.objects:
+            text = as_written  # the scene's own label is plural ("(brown) kitchen cabinets", "books")
         before = name[0] - 1  # "the Towel", "closest Towel": a kind, not a person
         determined = before >= 0 and (
             self.words[before] in lx.DETERMINERS
@@ -2317,6 +2323,9 @@ class _Reader:
                 k += 2
             elif attributes and words[k] in _ATTRIBUTE_KIND_WORDS:
                 k += 1  # "a medium size monitor", "a brown coloured box": the word says what the last one was
+            elif _hyphened_colours(words[k]):
+                attributes.extend(_hyphened_colours(words[k]))  # "a cream-colored door", "a blue-green mat"
+                k += 1
             elif words[k] in lx.ATTRIBUTE_WORDS or words[k].endswith("-shaped") or words[k] in adjectives:
                 attributes.append(words[k])
                 k += 1
@@ -2507,6 +2516,8 @@ _BESIDE_IT = lx.compile_pattern(
 _INVERTED_COPULAS = ("is", "are", "was", "were", "sits", "stands", "sit", "stand", "lies", "hangs")
 #: "(a sink) can (also) be seen": a thing presented, as "there is" does.
 _CAN_BE_SEEN = lx.compile_pattern("can|could|may|might also|clearly|easily? be seen|found|noticed|spotted|visible")
+#: "(in front of it a chair) is (also) there / is placed": presented after it is named.
+_IS_THERE = lx.compile_pattern("is|are also? there|present|placed|located|kept|seen|found|visible")
 _OTHER_TWO = lx.compile_pattern("the? other two|2 ones?")
 #: "in the middle of", "on top of", "at the bottom of": said of a thing among others of its kind, its place.
 _PLACE_AMONG_KIND = re.compile(r"^(in|at|on) (the )?(very )?(middle|center|centre|top|bottom) of$")
@@ -2521,6 +2532,20 @@ _HEIGHT_SUPERLATIVES = {"high": "highest", "low": "lowest"}
 _HOLDING_WORDS = ("of", "in", "inside", "within", "on", "atop", "from")
 #: Phrases that say a thing is one of a group of its kind ("in a row of chairs"), and nothing more.
 _MEMBER_PHRASES = frozenset({"in", "within", "among", "amongst", "inside", "part of", "one of"})
+
+
+def _hyphened_colours(word: str) -> list[str]:
+    """The colours of a hyphened colour word ("cream-colored": cream; "light-brown"; "blue-green": blue, green)."""
+    parts = word.split("-")
+    if len(parts) < 2:
+        return []
+    if parts[-1] in _ATTRIBUTE_KIND_WORDS:
+        parts = parts[:-1]
+        if len(parts) == 1 and parts[0] in lx.COLOUR_SHADES:
+            return parts  # "dark-colored": a shade alone
+    if len(parts) == 2 and parts[0] in lx.COLOUR_SHADES and parts[1] in lx.COLOUR_WORDS:
+        return [" ".join(parts)]
+    return parts if all(p in lx.COLOUR_WORDS for p in parts) else []
 
 
 def _place_among_kind(phrase: str) -> str | None:

@@ -426,6 +426,7 @@ def test_what_a_later_sentence_could_not_attach_is_reported() -> None:
 ROOM = SceneVocabulary(
     objects=frozenset(
         {"armchair", "bookcase", "lamp", "stand", "lamp stand", "can", "desk", "wastebasket", "waste bin", "sink"}
+        | {"kitchen cabinet", "kitchen cabinets"}
     )
 )
 
@@ -443,6 +444,11 @@ ROOM = SceneVocabulary(
         ("the stand is metal. it is left of the desk.", "target @ stand (metal); stand (metal) -- left of -- desk"),
         ("an aluminium can on the desk", "target @ can (aluminium); can (aluminium) -- on -- desk"),
         ("the lamp can be seen on the desk", "target @ lamp; lamp -- on -- desk"),
+        ("a handle can be seen on the desk", "target @ handle; handle -- on -- desk"),
+        # the scene's plural label is meant by the plural, with or without adjectives before it
+        ("the kitchen cabinets by the sink", "target @ kitchen cabinets; kitchen cabinets -- by -- sink"),
+        ("there are tall white kitchen cabinets", "target @ kitchen cabinets (tall, white)"),
+        ("the white kitchen cabinet", "target @ kitchen cabinet (white)"),
         # a phrase the tagger cut early runs on to the scene's name
         ("the blue or teal looking armchair", "target @ armchair (blue, teal)"),
         ("the far wider bookcase", "target @ bookcase; bookcase -- widest [superlative]"),
@@ -816,12 +822,28 @@ def test_members_parts_and_placing_verbs(parser: OfflineParser, text: str, expec
         ("the sofa. a lamp can be seen behind the sofa.", "target @ sofa; lamp -- behind -- sofa"),
         ("the sofa. behind it a lamp can also be seen.", "target @ sofa; lamp -- behind -- sofa"),
         ("a kettle can be seen on the stove", "target @ kettle; kettle -- on -- stove"),
+        ("the sofa. in front of the sofa a stool is also there.", "target @ sofa; stool -- in front of -- sofa"),
+        ("the sofa. behind it a lamp is placed.", "target @ sofa; lamp -- behind -- sofa"),
+        # the target named again with its words run together
+        (
+            "the night stand is by the bed. a lamp is on this nightstand.",
+            "target @ night stand; night stand -- by -- bed; lamp -- on -- night stand",
+        ),
+        # a compass direction says only that it is beside the anchor (the scene has no north)
+        ("the lamp is east of the bed", "target @ lamp; lamp -- near -- bed"),
+        # hyphened colour words are colours
+        ("the cream-colored mat", "target @ mat (cream)"),
+        ("the light-brown mat", "target @ mat (light brown)"),
+        ("the blue-green mat", "target @ mat (blue, green)"),
         # colour said as a noun; adjectives listed with commas and "and"
         ("the crate is the color green", "target @ crate (green)"),
         ("the rug is small, square, and tan", "target @ rug (small, square, tan)"),
         ("the big, brown, round rug", "target @ rug (big, brown, round)"),
         # "a similar X" is another X
         ("the crate is left of a similar crate", "target @ crate; crate -- left of -- other crate"),
+        # "its" opening a sentence is written for "it's"; "its" before a noun is the possessive
+        ("this is a crate. its white and green.", "target @ crate (green, white)"),
+        ("this is a crate. its lid is by the sofa.", "target @ crate; crate -- by -- sofa"),
     ],
 )
 def test_openings_and_presented_things(parser: OfflineParser, text: str, expected: str) -> None:
