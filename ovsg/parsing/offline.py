@@ -340,7 +340,8 @@ class _Reader:
         #: The last relation read, (subject, phrase): what ", not the window sill" denies.
         self.last_relation: tuple[QueryNode, str] | None = None
         self.anchor_rank: tuple[QueryNode, int] | None = None  # an ordinal waiting for its anchor
-        self.denied: set[QueryNode] = set()  # "no dispenser": its relations are denied
+        #: "no dispenser": its relations from then on are denied (the edge count when it was brought in)
+        self.denied: dict[QueryNode, int] = {}
 
     # ------------------------------------------------------------------ top level
     def read(self) -> ParsedQuery:
@@ -370,8 +371,12 @@ class _Reader:
         """ "There is no sofa along the wall behind this desk": no such sofa is behind the target. What is
         said of a thing brought in with "no" is denied: its relation to the target where it has one (what
         else it is said to be describes it), else all of its relations."""
-        for node in self.denied:
-            own = [(k, e.object) for k, e in enumerate(self.edges) if e.subject == node and e.object is not None]
+        for node, since in self.denied.items():
+            own = [
+                (k, e.object)
+                for k, e in enumerate(self.edges)
+                if k >= since and e.subject == node and e.object is not None
+            ]  # not those of another "other chair" said before ("a chair on its left, and no chairs on its right")
             to_target = [k for k, anchor in own if anchor.name == target.name]
             for k in to_target or [k for k, _ in own]:
                 self.edges[k] = replace(self.edges[k], negated=True)
@@ -494,7 +499,11 @@ class _Reader:
                 self._skip_fillers()  # "it is" and "it should be" are openings too
                 while self._at_word(self.i, *lx.GLUE, *lx.INTENSIFIERS, *_ADVERBS) and not self._relation_ahead(self.i):
                     self.i += 1  # "Placed next to the monitor."
-                if self._tag_at(self.i) in {"VBN", "VBD", "VBG"} and self._relation_ahead(self.i + 1):
+                if (
+                    self._tag_at(self.i) in {"VBN", "VBD", "VBG"}
+                    and self._spatial_at(self.i) is None
+                    and self._relation_ahead(self.i + 1)
+                ):
                     self.i += 1  # "Straddled by a chair.": a participle of the target, then its relation
             if inverted or self._inverted():
                 pass
@@ -517,7 +526,10 @@ class _Reader:
                     self._modifiers(self.target)
                     return self._sentence_end()
                 # "there is a chair to the left": another one, brought in, not the target named again
-                introduced = "there" in self.words[opening:save] and self._at_word(save, "a", "an", "another")
+                introduced = mention is not None and mention.denied  # "and no chairs to the right of it"
+                introduced = introduced or (
+                    "there" in self.words[opening:save] and self._at_word(save, "a", "an", "another")
+                )
                 about_target = mention is not None and not introduced and self._names_target(mention.node, merge=True)
                 if about_target:
                     assert mention is not None
@@ -1393,14 +1405,18 @@ class _Reader:
 
     def _new_clause_subject(self) -> QueryNode | None:
         """After "and": a noun phrase and a copula start a clause about a new thing ("and a closet is
-        on its right"); that thing, or None (cursor unmoved)."""
+        on its right"), as does a thing denied before its relation ("and no chairs to its right"); that
+        thing, or None (cursor unmoved)."""
         save = self.i
-        mention = self._noun_phrase() if self._at_word(self.i, "a", "an", "the") else None
-        if mention is None or mention.node.name == "one" or not self._at_word(self.i, *_INVERTED_COPULAS):
+        mention = self._noun_phrase() if self._at_word(self.i, "a", "an", "the", "no") else None
+        denied = mention is not None and mention.denied and self._relation_ahead(self.i)  # "and no chairs to its right"
+        if mention is None or mention.node.name == "one" or not (denied or self._at_word(self.i, *_INVERTED_COPULAS)):
             self.i = save
             return None
+        if denied and self._names_target(mention.node, merge=True):
+            mention = replace(mention, node=_other(mention.node))
         self._after_noun_phrase(mention)
-        self.i += 1
+        self.i += not denied
         return self._resolve(mention.node)
 
     def _its_side(self, attach: QueryNode) -> tuple[QueryNode, _Repeat | None] | None:
@@ -2120,7 +2136,7 @@ class _Reader:
         if mention.anchor_rank > 1:
             self.anchor_rank = (mention.node, mention.anchor_rank)
         if mention.denied:
-            self.denied.add(mention.node)
+            self.denied.setdefault(mention.node, len(self.edges))
         word = mention.superlative
         if word is None:
             return

@@ -241,6 +241,16 @@ def test_relation_words(parser: OfflineParser, text: str, expected: str) -> None
             "target @ bench; rug -- along -- wall; rug -- !behind -- bench",
         ),
         ("the shelf with nothing on it", "target @ shelf; object -- !on -- shelf"),
+        # one of its own kind denied in a later sentence is another one, and "it" there is the target
+        (
+            "the stool is in the row. there are no stools to the right of it.",
+            "target @ stool; other stool -- !right of -- stool",
+        ),
+        # denied after "and": only what is said of it from there on
+        (
+            "the stool. there is a stool to the left of it, and no stools to the right of it.",
+            "target @ stool; other stool -- left of -- stool; other stool -- !right of -- stool",
+        ),
     ],
 )
 def test_negation(parser: OfflineParser, text: str, expected: str) -> None:
@@ -734,6 +744,8 @@ def test_on_the_right_to_is_right_of(parser: OfflineParser) -> None:
         ("the stool near where the crate is kept", "target @ stool; stool -- near -- crate"),
         ("the stool sits before the bar", "target @ stool; stool -- in front of -- bar"),
         ("the stools surrounding the bar", "target @ stool; stool -- around -- bar"),
+        ("the bar is surrounded by stools", "target @ bar; stool -- around -- bar"),
+        ("the bar. it is surrounded by stools.", "target @ bar; stool -- around -- bar"),
         ("the cabinets lining the wall", "target @ cabinet; cabinet -- along -- wall"),
         # a capital after a determiner is a kind, not a person; a person after a noun the tagger misreads
         ("the Towel by the Toilet", "target @ towel; towel -- by -- toilet"),
