@@ -482,8 +482,10 @@ class _Reader:
             if mention is not None:
                 self.target = mention.node
                 self._after_noun_phrase(mention)
+                waiting, self.anchor_rank = self.anchor_rank, None  # "by the unit, 2nd bin behind the chair"
                 for phrase, anchor in fronted:
                     self._add(self.target, phrase, anchor)
+                self.anchor_rank = waiting
                 self._modifiers(mention.node)
         else:
             # a later sentence about the target: "It might be in the kitchen.", "They are in the drawer."
@@ -716,25 +718,36 @@ class _Reader:
         if mention is not None and mention.node.name in lx.ITS_DIRECTIONS and not mention.node.attributes:
             # "in front, there is a chair", "on the left is a door": beside the target, not of a "front"
             phrase, anchor, mention = lx.ITS_DIRECTIONS[mention.node.name], self.target, None
-        copula_end = self._inverted_copula_end(self.i)
-        if anchor is None:
+        subject = self._inverted_subject() if anchor is not None else None
+        if subject is None and self._at_word(end, "that", "this") and self.mentions:
+            # "below that white cabinets can be seen", "behind that, a lamp": the thing named last
+            self.i, anchor, mention = end + 1, self.mentions[-1], None
+            subject = self._inverted_subject()
+        if subject is None or anchor is None:
             self.i = save
             return False
-        self.i = copula_end or self.i
-        subject = self._noun_phrase()
-        seen = None
-        if subject is not None and not copula_end:
-            seen = lx.match_pattern(_CAN_BE_SEEN, self.words, self.i) or lx.match_pattern(_IS_THERE, self.words, self.i)
-        if subject is None or not (copula_end or seen):
-            self.i = save  # "under it a sink can be seen": the subject, then how it is seen, with no copula
-            return False
-        self.i = seen or self.i
         if mention is not None:
             self._after_noun_phrase(mention)  # only now: "on the leftmost side." states nothing of a side
         self._after_noun_phrase(subject)
         self._add(subject.node, phrase, anchor)
         self._modifiers(subject.node)
         return True
+
+    def _inverted_subject(self) -> _Mention | None:
+        """What an inverted clause presents, after a copula ("... is a lamp") or before how it is seen ("...
+        a sink can be seen"); the cursor moved past it all, or None (unmoved)."""
+        save = self.i
+        copula_end = self._inverted_copula_end(self.i)
+        self.i = copula_end or self.i + self._at_word(self.i, ",")
+        subject = self._noun_phrase()
+        seen = None
+        if subject is not None and not copula_end:
+            seen = lx.match_pattern(_CAN_BE_SEEN, self.words, self.i) or lx.match_pattern(_IS_THERE, self.words, self.i)
+        if subject is None or not (copula_end or seen):
+            self.i = save
+            return None
+        self.i = seen or self.i
+        return subject
 
     def _inverted_copula_end(self, i: int) -> int | None:
         """Past the copula of an inverted clause ("... is a lamp", "..., there is a lamp"), or None."""
@@ -1806,6 +1819,10 @@ class _Reader:
                 if word == "similar" and self._noun_at(i + 1, allow_one=True):
                     other, i = True, i + 1  # "to the left of a similar table": another of its kind
                     continue
+                hedged = self._longest(_WHAT_LOOKS_LIKE, i)
+                if hedged is not None and self._noun_phrase_ahead(hedged):
+                    self.i = hedged  # "with what looks like plants on it": plants
+                    return self._noun_phrase(role)
                 if word in lx.SUBJECTIVE_WORDS and self._noun_at(i + 1, allow_one=True):
                     i += 1  # "the correct bin", "the main table"
                     continue
@@ -2530,6 +2547,11 @@ _BESIDE_IT = lx.compile_pattern(
 )
 #: Verbs that put the subject after a place ("to the left of the dresser is a tree").
 _INVERTED_COPULAS = ("is", "are", "was", "were", "sits", "stands", "sit", "stand", "lies", "hangs")
+#: "what looks like (plants)": a hedge before a noun phrase, which names the thing all the same.
+_WHAT_LOOKS_LIKE = (
+    lx.compile_pattern("what|something that? looks|look|seems|appears like"),
+    lx.compile_pattern("what|something that? looks|look|seems|appears to be"),
+)
 #: "(a sink) can (also) be seen": a thing presented, as "there is" does.
 _CAN_BE_SEEN = lx.compile_pattern("can|could|may|might also|clearly|easily? be seen|found|noticed|spotted|visible")
 #: "(in front of it a chair) is (also) there / is placed": presented after it is named.

@@ -836,6 +836,25 @@ def test_members_parts_and_placing_verbs(parser: OfflineParser, text: str, expec
         ("a kettle can be seen on the stove", "target @ kettle; kettle -- on -- stove"),
         ("the sofa. in front of the sofa a stool is also there.", "target @ sofa; stool -- in front of -- sofa"),
         ("the sofa. behind it a lamp is placed.", "target @ sofa; lamp -- behind -- sofa"),
+        # "that" after the relation is the thing named last when no clause follows it as a determiner
+        (
+            "the sofa is by the bench. behind that is a lamp.",
+            "target @ sofa; sofa -- by -- bench; lamp -- behind -- bench",
+        ),
+        (
+            "the sofa is by the bench. behind that white lamps can be seen.",
+            "target @ sofa; sofa -- by -- bench; lamp (white) -- behind -- bench",
+        ),
+        ("the sofa. behind that lamp is a stool.", "target @ sofa; stool -- behind -- lamp"),
+        # a hedge names the thing all the same
+        ("the bench with what looks like plants on it", "target @ bench; plant -- on -- bench"),
+        ("the shelf with something that appears to be a box on it", "target @ shelf; box -- on -- shelf"),
+        # an ordinal waits for the relation after the target, not one fronted before it
+        (
+            "by the heater, the 2nd bin behind the chair",
+            "target @ bin; bin -- by -- heater; bin -- behind -- chair;"
+            " bin -- second closest to [superlative] -- chair",
+        ),
         # the target named again with its words run together
         (
             "the night stand is by the bed. a lamp is on this nightstand.",
