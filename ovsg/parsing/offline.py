@@ -1040,7 +1040,8 @@ class _Reader:
                 self.i += 1
                 subject = self._new_clause_subject()
                 if subject is not None:  # "the door is on its left and a closet is on its right"
-                    attach, described, repeat = subject, subject, None
+                    attach, described, repeat, top = subject, subject, None, subject
+                    self.top = top  # what the new clause says is of its subject ("and the chair is on the left")
                     continue
                 if repeat is not None and self._noun_phrase_ahead() and not self._agent_clause_ahead():
                     subject, phrase, inverse = repeat
@@ -1514,7 +1515,7 @@ class _Reader:
         beside = [w for w in self.words[self.i : j] if w in lx.ITS_DIRECTIONS]
         self.i = j
         subject = self.top or attach
-        if self.later and self.target is not None and subject.key != self.target.key and len(found) == 1 and beside:
+        if self.target is not None and subject.key != self.target.key and len(found) == 1 and beside:
             # "(the door ...) there is a chair to the left": beside the target, not the leftmost chair
             self._add(subject, lx.ITS_DIRECTIONS[beside[-1]], self.target)
             return attach, None

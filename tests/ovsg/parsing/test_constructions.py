@@ -846,6 +846,11 @@ def test_members_parts_and_placing_verbs(parser: OfflineParser, text: str, expec
             "target @ sofa; sofa -- by -- bench; lamp (white) -- behind -- bench",
         ),
         ("the sofa. behind that lamp is a stool.", "target @ sofa; stool -- behind -- lamp"),
+        # a new clause after "and" is about its own subject, and a bare side there is beside the target
+        (
+            "the lamp is on the right, and the stool is on the left",
+            "target @ lamp; lamp -- rightmost [superlative]; stool -- left of -- lamp",
+        ),
         # a hedge names the thing all the same
         ("the bench with what looks like plants on it", "target @ bench; plant -- on -- bench"),
         ("the shelf with something that appears to be a box on it", "target @ shelf; box -- on -- shelf"),
