@@ -539,7 +539,7 @@ class Grounder:
         if not sup.anchored:
             if neighbour.nodes:
                 raise GroundingError(f"the superlative {neighbour.edge.phrase!r} takes no reference entity")
-            if look is None and self.config.frame != "world":
+            if look is None and self.config.frame != "world" and sup.measure != "middle":
                 look = self._look_at(candidates[fitting])
             good = goodness(sup, boxes[candidates], look=look)
             # rank r ("second from the left"): the r-th best measure is the one to match

@@ -85,10 +85,12 @@ def goodness(
         value = sizes(subject)[:, 2]
     elif sup.measure == "length":  # the longer side of the footprint
         value = np.max(sizes(subject)[:, :2], axis=1)
-    elif sup.measure == "middle":  # nearest the middle of the compared row, left to right
-        right = np.array([look[1], -look[0]]) if look is not None else np.array([1.0, 0.0])
-        x = centers(subject)[:, :2] @ right
+    elif sup.measure == "middle" and look is not None:  # nearest the middle of the compared row, left to right
+        x = centers(subject)[:, :2] @ np.array([look[1], -look[0]])
         value = -np.abs(x - np.median(x))
+    elif sup.measure == "middle":  # no viewer: nearest the middle of the group on the floor, whichever way it runs
+        xy = centers(subject)[:, :2]
+        value = -np.linalg.norm(xy - np.median(xy, axis=0), axis=1)
     elif look is not None and sup.measure in ("x", "y"):
         right = np.array([look[1], -look[0]])
         value = centers(subject)[:, :2] @ (right if sup.measure == "x" else np.asarray(look))

@@ -47,6 +47,19 @@ def test_the_middle_of_three(row):
     assert {r.node.id for r in top} == {2, 3}  # four chairs: the two inner ones are the middle
 
 
+def test_the_middle_of_a_row_that_runs_north_without_a_viewer(encoders):
+    """Five stools in a north-south row: with no viewer named, the middle one is the group's centre,
+    whichever way the row runs (not the median of world x, on which all five tie)."""
+    stools = [
+        {"id": k, "label": "stool", "box": {"center": [2.0, float(k), 0.35], "size": [0.4, 0.4, 0.7]}}
+        for k in (1, 2, 3, 4, 5)
+    ]
+    doc = {"format": "ovsg-scene", "version": 1, "name": "bar", "objects": stools}
+    graph = parse_scene(doc, source="bar.json").build(encoders)
+    top = Grounder(graph, GroundingConfig()).ground("target @ stool; stool -- middle [superlative]")
+    assert top[0].node.id == 3 and top[0].score > top[1].score
+
+
 @pytest.fixture(scope="module")
 def hall(encoders):
     """Four chairs west to east (ids 1-4), a door west of them (id 7)."""
