@@ -1650,6 +1650,16 @@ class _Reader:
             return attach, None
         if self.i == 0 or not (self.words[self.i - 1] in _COPULAS or self._its_for_it_is(self.i - 1)):
             return None
+        if (
+            self._at_word(self.i, "shaped")
+            and self._at_word(self.i + 1, "like")
+            and self._noun_phrase_ahead(self.i + 2)
+        ):
+            self.i += 2  # "it is shaped like a rectangular prism": what the shape is like, the entity is
+            shape = self._noun_phrase()
+            assert shape is not None  # a noun phrase is ahead
+            self._grow(attach, shape.node.attributes)
+            return attach, None
         start = self.i
         j = self.i + self._at_word(self.i, "the", "a", "an")
         if self._at_word(j, "color", "colour") and self._at_word(j + 1 + self._at_word(j + 1, "of"), *lx.COLOUR_WORDS):
@@ -2646,7 +2656,7 @@ _RUN_ON_STOPS = frozenset({"DT", "IN", "PRP", "PRP$", "WDT", "WP", "VBZ", "VBP",
 _MADE_OF = lx.compile_pattern("made|built|constructed out? of|from")
 #: Places a turned thing faces ("facing to the left"), not where it stands, and the verbs of turning.
 _TURNED_TO = frozenset({"leftmost", "rightmost", "frontmost", "backmost"})
-_TURN_VERBS = lx.FACE_VERBS | {"turned", "pointing", "pointed"}
+_TURN_VERBS = lx.FACE_VERBS | {"turned", "pointing", "pointed", "angled", "tilted", "rotated"}
 _RUN_ON_STOP_WORDS = frozenset({"that", "which", "who", "is", "are", "was", "were", "be", "has", "have", "with", "of"})
 #: Words after which an adjective says what the entity is like ("it is brown").
 _COPULAS = frozenset({"is", "are", "was", "were", "'s", "be", "am", "looks", "look", "seems", "appears", "remains"})

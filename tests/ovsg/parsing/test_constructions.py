@@ -851,6 +851,10 @@ def test_members_parts_and_placing_verbs(parser: OfflineParser, text: str, expec
             "the lamp is on the right, and the stool is on the left",
             "target @ lamp; lamp -- rightmost [superlative]; stool -- left of -- lamp",
         ),
+        # what a shape is like, the entity is; how a thing is angled is no place; an arrangement of X is X
+        ("the crate is shaped like a rectangular prism", "target @ crate (rectangular)"),
+        ("the lamp is on the desk, angled to the left", "target @ lamp; lamp -- on -- desk"),
+        ("the bench is part of a long arrangement of benches", "target @ bench"),
         # a hedge names the thing all the same
         ("the bench with what looks like plants on it", "target @ bench; plant -- on -- bench"),
         ("the shelf with something that appears to be a box on it", "target @ shelf; box -- on -- shelf"),
