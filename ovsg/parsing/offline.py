@@ -495,6 +495,7 @@ class _Reader:
             viewed = self.viewpoint is None and self._viewer_clause_at(self.i) and self._viewpoint()
             if self._renamed_target():
                 return self._sentence_end()
+            self._group_of_target()
             about_target = viewed or self._at_pronoun()
             inverted = self._inverted()  # "To the left of the dresser is a tree."
             if not inverted:
@@ -906,6 +907,27 @@ class _Reader:
         self.group_relations = relations
         self.i += self._at_word(self.i, ",")  # "of the three pillows on the couch select the middle one"
         self._skip_fillers()
+
+    def _group_of_target(self) -> None:
+        """ "(The black office chair.) Of the several chairs in the room, it is the one ...": in a later
+        sentence a group of the target's kind is one the target is in; what is said of it holds for the target."""
+        end = lx.match_pattern(_GROUP, self.words, self.i)
+        if end is None:
+            return
+        save, self.i = self.i, end
+        mention = self._noun_phrase()
+        relations = self._relations_to_comma() if mention is not None else None
+        if (
+            mention is None
+            or relations is None
+            or not self._at_word(self.i, ",")
+            or not self._names_target(mention.node, merge=True)  # not "of the two tables, the chair at ..."
+        ):
+            self.i = save
+            return
+        self.i += 1
+        for phrase, anchor in relations:
+            self._add(self.target, phrase, anchor)
 
     def _fronted_relations(self) -> list[tuple[str, QueryNode]]:
         """ "In the kitchen, find the bowl": relations stated before the target, kept for it."""

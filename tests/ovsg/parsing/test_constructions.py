@@ -855,6 +855,11 @@ def test_members_parts_and_placing_verbs(parser: OfflineParser, text: str, expec
         ("the crate is shaped like a rectangular prism", "target @ crate (rectangular)"),
         ("the lamp is on the desk, angled to the left", "target @ lamp; lamp -- on -- desk"),
         ("the bench is part of a long arrangement of benches", "target @ bench"),
+        # a later "of the X(s), it is the one ..." picks the target from its own kind
+        (
+            "the red stool. of the stools in the bar, it is the one in front of the shelf.",
+            "target @ stool (red); stool (red) -- in -- bar; stool (red) -- in front of -- shelf",
+        ),
         # a hedge names the thing all the same
         ("the bench with what looks like plants on it", "target @ bench; plant -- on -- bench"),
         ("the shelf with something that appears to be a box on it", "target @ shelf; box -- on -- shelf"),
