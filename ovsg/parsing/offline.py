@@ -2392,7 +2392,11 @@ class _Reader:
             elif _hyphened_colours(words[k]):
                 attributes.extend(_hyphened_colours(words[k]))  # "a cream-colored door", "a blue-green mat"
                 k += 1
-            elif words[k] in lx.ATTRIBUTE_WORDS or words[k].endswith("-shaped") or words[k] in adjectives:
+            elif (
+                words[k] in lx.ATTRIBUTE_WORDS
+                or words[k].endswith(("-shaped", "less"))  # "u-shaped", "arm-less", "backless": what it is like
+                or words[k] in adjectives
+            ):
                 attributes.append(words[k])
                 k += 1
             elif words[k] in {"and", "or"} and attributes and words[k + 1] in lx.ATTRIBUTE_WORDS:

@@ -27,6 +27,8 @@ def test_colour_words_shades_and_aliases() -> None:
     assert colour_of("light brown")[0] > colour_of("brown")[0] > colour_of("dark brown")[0]
     np.testing.assert_allclose(colour_of("gray"), colour_of("grey"))
     assert colour_of("dark")[0] < colour_of("light")[0]  # a shade alone shifts a neutral grey
+    np.testing.assert_allclose(colour_of("reddish"), colour_of("red"))  # "-ish" colours are the colour
+    assert colour_of("mauve") is not None and colour_of("charcoal")[0] < colour_of("ivory")[0]
     for word in ("wooden", "striped", "round", "light wooden", "very brown"):
         assert colour_of(word) is None
 

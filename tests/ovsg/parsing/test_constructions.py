@@ -880,6 +880,10 @@ def test_members_parts_and_placing_verbs(parser: OfflineParser, text: str, expec
         ("the cream-colored mat", "target @ mat (cream)"),
         ("the light-brown mat", "target @ mat (light brown)"),
         ("the blue-green mat", "target @ mat (blue, green)"),
+        # less common colour names and "-ish" colours are colours; "-less" words say what a thing is like
+        ("the mauve mat", "target @ mat (mauve)"),
+        ("a greyish mat", "target @ mat (greyish)"),
+        ("the arm-less stool", "target @ stool (arm-less)"),
         # colour said as a noun; adjectives listed with commas and "and"
         ("the crate is the color green", "target @ crate (green)"),
         ("the rug is small, square, and tan", "target @ rug (small, square, tan)"),
