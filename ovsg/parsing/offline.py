@@ -2013,6 +2013,9 @@ class _Reader:
         if len(name) > 1 and self._abstract_verb_at(name[-1] + 1) and not self._dictionary_noun(name[-1]):
             name.pop()  # "the mug zoro likes": an unknown last word before a verb is the one who likes
         self.i = name[-1] + 1
+        if group and self._at_word(self.i, "of") and self._at_word(self.i + 1, *lx.NUMBER_WORDS):
+            if not self._noun_at(self.i + 2, allow_one=True):  # "in the stack of two": a group, of its kind
+                count, self.i = max(count, lx.NUMBER_WORDS[self.words[self.i + 1]]), self.i + 2
         last = self.toks[name[-1]]
         plural = last.tag in {"NNS", "NNPS"} and last.word not in lx.PLURALIA_TANTUM
         if ordinal_at >= 0:

@@ -854,6 +854,9 @@ def test_members_parts_and_placing_verbs(parser: OfflineParser, text: str, expec
         # what a shape is like, the entity is; how a thing is angled is no place; an arrangement of X is X
         ("the crate is shaped like a rectangular prism", "target @ crate (rectangular)"),
         ("this is a crate. it sets against the wall.", "target @ crate; crate -- against -- wall"),
+        # "parallel / perpendicular to" is beside it; "the stack of two" is a group of the target's kind
+        ("the bench parallel to the sofa", "target @ bench; bench -- parallel to -- sofa"),
+        ("it's the top crate in the stack of two", "target @ crate; crate -- highest [superlative]"),
         ("the lamp is on the desk, angled to the left", "target @ lamp; lamp -- on -- desk"),
         ("the bench is part of a long arrangement of benches", "target @ bench"),
         # a later "of the X(s), it is the one ..." picks the target from its own kind
