@@ -173,13 +173,14 @@ def read_query(text: str, vocabulary: SceneVocabulary | None = None) -> ParsedQu
     if not re.search(r"[A-Za-z]", clean):
         raise ValueError(f"the query {excerpt(text)} has no words; say what to find, e.g. 'the cup on the table'")
     vocabulary = vocabulary or SceneVocabulary()
+    clean = _COUNTING_ASIDE.sub(lambda m: f" from {m.group(1)} to {m.group(2)}", clean)  # "(from left to right)"
     asides = [m.group(0).strip() for m in _ASIDE.finditer(clean)]
     without = _ASIDE.sub(" ", clean)
     if asides and re.search(r"[A-Za-z]", without):
         clean = without  # "Lower [bottom/behind] pillow on left": the aside is not read
     else:
         asides = []
-    tokens = _selection_first(_spelled(_tokens(clean), vocabulary))
+    tokens = _selection_first(_placed_on_host(_spelled(_tokens(clean), vocabulary)))
     _check_known_words(text, tokens, vocabulary)
     reader = _Reader(text, tokens, vocabulary)
     reader.unread.extend(f"aside '{aside}'" for aside in asides)
@@ -237,6 +238,27 @@ def _spelled(tokens: list[_Tok], vocabulary: SceneVocabulary) -> list[_Tok]:
             out.append(replace(tok, word=spelt, lemma=spelt, tag="JJ"))
         else:
             out.append(tok)
+    return out
+
+
+def _placed_on_host(tokens: list[_Tok]) -> list[_Tok]:
+    """ "it is wall mounted" reads as "it is mounted on the wall": after a copula the host noun names
+    where the thing is, not what it is (before a noun, "a wall mounted shelf" stays a name)."""
+    out: list[_Tok] = []
+    for tok in tokens:
+        host = out[-1] if out else None
+        if (
+            host is not None
+            and len(out) > 1
+            and tok.word in _HOST_PARTICIPLES
+            and host.word in _HOSTS
+            and out[-2].word in _COPULAS
+        ):
+            the = replace(host, word="the", text="the", tag="DT", lemma="the", joined=False)
+            on = replace(host, word="on", text="on", tag="IN", lemma="on", joined=False)
+            out[-1:] = [replace(tok, joined=False), on, the, replace(host, joined=False)]
+            continue
+        out.append(tok)
     return out
 
 
@@ -2673,6 +2695,13 @@ _DEGREE_WORDS = frozenset({"very", "really", "quite", "extremely", "super", "fai
 _COUNTING = frozenset({"counting", "going", "starting", "moving", "reading", "numbering"})
 #: A bracketed aside ("(AKA drawers)", "[brown box]"): a remark on the description, not part of it.
 _ASIDE = re.compile(r"\s*[(\[{][^()\[\]{}]*[)\]}]")
+_SIDES = "left|right|top|bottom|front|back"
+#: An aside that says which way a rank is counted ("the first chair (from left to right)"): read, not set aside.
+_COUNTING_ASIDE = re.compile(
+    rf"\s*[(\[{{]\s*(?:(?:counting|going|starting|reading)\s+)?(?:from\s+)?(?:the\s+)?({_SIDES})\s+to\s+"
+    rf"(?:the\s+)?({_SIDES})\s*[)\]}}]",
+    re.IGNORECASE,
+)
 #: Words a noun phrase may end in that name no kind of thing ("it is the second from the right").
 _NOT_THINGS = frozenset(lx.ORDINAL_WORDS) | frozenset(lx.UNARY_DIRECTIONS) | frozenset(lx.SUPERLATIVE_WORDS)
 #: Adjectives that place a thing among its kind when they come before its noun ("the upper pipe").
@@ -2688,6 +2717,9 @@ _TURNED_TO = frozenset({"leftmost", "rightmost", "frontmost", "backmost"})
 _TURN_VERBS = lx.FACE_VERBS | {"turned", "pointing", "pointed", "angled", "tilted", "rotated"}
 _RUN_ON_STOP_WORDS = frozenset({"that", "which", "who", "is", "are", "was", "were", "be", "has", "have", "with", "of"})
 #: Words after which an adjective says what the entity is like ("it is brown").
+#: Surfaces a thing is fixed to, said before the participle ("wall mounted", "ceiling-hung").
+_HOSTS = frozenset({"wall", "ceiling", "floor", "door", "counter", "desk", "table"})
+_HOST_PARTICIPLES = frozenset({"mounted", "hung", "hanging", "attached", "fixed", "bolted", "screwed"})
 _COPULAS = frozenset({"is", "are", "was", "were", "'s", "be", "am", "looks", "look", "seems", "appears", "remains"})
 _ALONE = (
     lx.compile_pattern("all? alone|isolated|solitary"),

@@ -160,9 +160,10 @@ def test_places(parser: OfflineParser, text: str, expected: str) -> None:
             "the clock on the same wall as the sink",
             "target @ clock; clock -- on -- wall; sink -- near -- wall",
         ),
-        # "away from" measures the farthest; "facing away from" is an orientation the graph cannot hold
+        # "away from" measures the farthest; "facing away from" is its back to the thing: by it
         ("the stool away from the other stools", "target @ stool; stool -- farthest from [superlative] -- other stool"),
-        ("the stool facing away from the bar", "target @ stool"),
+        ("the stool facing away from the bar", "target @ stool; stool -- near -- bar"),
+        ("the stool is facing away.", "target @ stool"),
         # the target said again with a place word: "is an upper cabinet"
         ("the cabinet that is an upper cabinet", "target @ cabinet; cabinet -- highest [superlative]"),
         # "there is a X" in a later sentence brings in another one; a comparative anchor is that other one
@@ -897,6 +898,17 @@ def test_members_parts_and_placing_verbs(parser: OfflineParser, text: str, expec
         # "its" opening a sentence is written for "it's"; "its" before a noun is the possessive
         ("this is a crate. its white and green.", "target @ crate (green, white)"),
         ("this is a crate. its lid is by the sofa.", "target @ crate; crate -- by -- sofa"),
+        # an aside that says which way a rank is counted is read; a host said before "mounted" is where
+        (
+            "the first crate (from left to right) by the sofa",
+            "target @ crate; crate -- leftmost [superlative]; crate -- by -- sofa",
+        ),
+        ("the second crate ( right to left)", "target @ crate; crate -- second rightmost [superlative]"),
+        ("the crate (on the left) by the sofa", "target @ crate; crate -- by -- sofa"),
+        ("the clock is wall mounted.", "target @ clock; clock -- on -- wall"),
+        ("the clock is wall-mounted above the sofa", "target @ clock; clock -- on -- wall; clock -- above -- sofa"),
+        ("a wall mounted clock above the sofa", "target @ wall mounted clock; wall mounted clock -- above -- sofa"),
+        ("the mat that is seated at the foot of the bed", "target @ mat; mat -- at the foot of -- bed"),
     ],
 )
 def test_openings_and_presented_things(parser: OfflineParser, text: str, expected: str) -> None:
