@@ -332,11 +332,18 @@ class Grounder:
         is distance 0 (the kind of the name with its unscored words, else of the name alone: "the clean
         standard toilet" is a toilet) and the recorded distance is the name read against the scene's labels
         (``SceneNames.relative``); without it the two are the same. Each distinct label is compared
-        once and gathered per node. Shapes: (N_t,), (N_t,), (N_t,).
+        once and gathered per node. A name that says no kind ("the object", "the thing"; with
+        ``scene_names``) is as near every object but walls, floors and ceilings: ScanNet's label
+        "object" is no better a fit.
+        Shapes: (N_t,), (N_t,), (N_t,).
         """
         nodes = self.graph.of_type(node.type)
         if len(nodes) == 0:
             return nodes, np.zeros(0), np.zeros(0)
+        if node.type == "object" and node.name in _KINDLESS_NAMES and self.config.uses("scene_names"):
+            # "the object on the wall": any kind of thing, but not the room's shell
+            shell = np.array([self.graph.nodes[n].text.split()[-1].lower() in _ROOM_SHELL for n in nodes], dtype=float)
+            return nodes, shell, shell
         encoder, labels = self.graph.encoders.for_node_type(node.type), self.graph.labels(node.type)
         reading = read_attributes(node.attributes) if self.config.uses("attributes") else None
         kept = replace(node, attributes=reading.kept).described if reading else node.described
@@ -702,6 +709,12 @@ class Grounder:
         if edge.kind == "stated":
             return self.graph.relations[edge.neighbour.edge.type].texts[int(edge.relation[p])]
         return {"pose": "pose pair", "between": "position between the two", "rank": "rank among candidates"}[edge.kind]
+
+
+#: Names that say no kind of thing ("the object on the wall"); "furniture" does.
+_KINDLESS_NAMES = frozenset({"object", "item", "thing"})
+#: What a room is made of, which no "object" in it is.
+_ROOM_SHELL = frozenset({"wall", "walls", "floor", "ceiling"})
 
 
 def weak_match(

@@ -485,6 +485,7 @@ class _Reader:
 
     def _sentence(self) -> None:
         if self.target is None:
+            start = self.i
             if self._inverted_opening():  # before the fillers: "to" opens "to the left of the sofa is a lamp"
                 return self._sentence_end()
             self._skip_fillers()
@@ -501,6 +502,12 @@ class _Reader:
             at = _it_is_end(self.words, self.i) or self.i  # "(it's) on the upper left"
             if mention is None and kind is not None and (self._relation_ahead(at) or self._place_ahead(at)):
                 mention, self.i = _Mention(kind), at  # "facing the wall with bags on it, it's on the upper left": a bag
+            elif mention is None and start == 0 and self._at_word(start, *lx.PRONOUNS):
+                while self._at_word(at, *lx.GLUE, *lx.INTENSIFIERS) and not self._relation_ahead(at):
+                    at += 1  # "it is hung on the wall"
+                if self._relation_ahead(at):
+                    # "It is on the desk. It is a black lamp.": a thing not named yet, which "it is a X" names
+                    mention, self.i = _Mention(QueryNode("object")), at
             if mention is not None:
                 self.target = mention.node
                 self._after_noun_phrase(mention)
@@ -602,8 +609,11 @@ class _Reader:
         A later sentence "it is / it's the X" that names another kind of thing than the target
         says what the speaker meant; what was read before stays as context of the sentence's
         relations ("Face the desk. It's the monitor on the right of that desk"). "It is a X" does
-        not (ScanRefer: "this is a counter. it is a small hall ...").
+        not (ScanRefer: "this is a counter. it is a small hall ..."), but for a target that names
+        no kind: "The object is on the rod. It is a towel." is a towel on the rod.
         """
+        assert self.target is not None
+        generic = self.target.name in lx.GENERIC_NOUNS
         i = self.i
         if self._at_word(i, "its"):
             i += 1
@@ -611,11 +621,10 @@ class _Reader:
             i += 2
         else:
             return False
-        if not self._at_word(i, "the"):
+        if not (self._at_word(i, "the") or (generic and self._at_word(i, "a", "an"))):
             return False
         save, self.i = self.i, i
         mention = self._noun_phrase()
-        assert self.target is not None
         if mention is not None and self._restates_target(mention):
             self._modifiers(self.target)
             return True
@@ -631,10 +640,38 @@ class _Reader:
         ):
             self.i = save
             return False
+        if generic:
+            self._rename_target(mention.node)
         self.target = mention.node
         self._after_noun_phrase(mention)
         self._modifiers(mention.node)
         return True
+
+    def _rename_target(self, named: QueryNode) -> None:
+        """The target that named no kind ("the object") is ``named`` in all that was read of it."""
+        old = self.target
+        assert old is not None
+
+        def swap(node: QueryNode | None) -> QueryNode | None:
+            return named if node == old else self._other_than(named, node)
+
+        edges = [
+            replace(e, subject=swap(e.subject), object=swap(e.object), object2=swap(e.object2)) for e in self.edges
+        ]
+        # "It is in a line of chairs. It is the second chair ...": among its own kind, which says nothing more
+        self.edges = [
+            e
+            for e in edges
+            if not (
+                e.subject == named
+                and e.phrase in _MEMBER_PHRASES
+                and e.object != named
+                and e.object is not None
+                and e.object.name == _other(named).name
+            )
+        ]
+        self._grow(named, self.grown.pop(old.key, []))
+        self._grow(named, old.attributes)
 
     def _inverted_opening(self) -> bool:
         """ "Hanging on the left wall and to the left of a table is a whiteboard": the target comes last.
@@ -1466,14 +1503,27 @@ class _Reader:
         on its right"), as does a thing denied before its relation ("and no chairs to its right"); that
         thing, or None (cursor unmoved)."""
         save = self.i
-        mention = self._noun_phrase() if self._at_word(self.i, "a", "an", "the", "no") else None
+        there = self.target is not None and lx.match_pattern(_THERE_IS, self.words, self.i)
+        self.i = there or self.i  # "and there is a laptop above it": a thing brought in, placed by the target
+        mention = self._noun_phrase() if self._at_word(self.i, "a", "an", "the", "no", "some") else None
         denied = mention is not None and mention.denied and self._relation_ahead(self.i)  # "and no chairs to its right"
-        if mention is None or mention.node.name == "one" or not (denied or self._at_word(self.i, *_INVERTED_COPULAS)):
+        k = self.i
+        while self._at_word(k, *lx.GLUE, *lx.INTENSIFIERS) and not self._relation_ahead(k):
+            k += 1  # "there is a laptop (sitting) directly above it"
+        brought = bool(there) and mention is not None and self._relation_ahead(k)
+        if (
+            mention is None
+            or mention.node.name == "one"
+            or not (denied or brought or self._at_word(self.i, *_INVERTED_COPULAS))
+        ):
             self.i = save
             return None
-        if denied and self._names_target(mention.node, merge=True):
+        if (denied or brought) and self._names_target(mention.node, merge=True):
             mention = replace(mention, node=_other(mention.node))
         self._after_noun_phrase(mention)
+        if brought:
+            self.later = True  # "it" is the target from here on
+            return mention.node
         self.i += not denied
         return self._resolve(mention.node)
 
@@ -2617,6 +2667,7 @@ _WHAT_LOOKS_LIKE = (
 #: "(a sink) can (also) be seen": a thing presented, as "there is" does.
 _CAN_BE_SEEN = lx.compile_pattern("can|could|may|might also|clearly|easily? be seen|found|noticed|spotted|visible")
 #: "(in front of it a chair) is (also) there / is placed": presented after it is named.
+_THERE_IS = lx.compile_pattern("there is|are|'s|was|were also?")
 _IS_THERE = lx.compile_pattern("is|are also? there|present|placed|located|kept|seen|found|visible")
 _OTHER_TWO = lx.compile_pattern("the? other two|2 ones?")
 #: "in the middle of", "on top of", "at the bottom of": said of a thing among others of its kind, its place.

@@ -88,3 +88,22 @@ def test_words_no_table_scores_do_not_make_a_name_less_its_kind(encoders) -> Non
     assert described[0].node.id == 1
     assert described[0].explanation["target"]["node_distance"] <= plain.explanation["target"]["node_distance"]
     assert len(described) == 1  # the toilet paper is not even a candidate
+
+
+def test_a_name_that_says_no_kind_is_found_by_what_is_said_of_it(encoders) -> None:
+    """'the object above the sink' is whatever is above the sink: ScanNet's label "object" is no better a
+    fit than any other, and the room's walls are no object in it."""
+    nodes = [
+        Node(1, "object", "object", box(4.0)),
+        Node(2, "object", "sink", box(0.0, size=(0.6, 0.5, 0.8))),
+        Node(3, "object", "paper towel dispenser", np.array([0.1, 0.1, 1.2, 0.4, 0.3, 1.5])),
+        Node(4, "object", "wall", np.array([-0.5, 0.5, 0.0, 3.0, 0.6, 2.5])),
+    ]
+    grounder = Grounder(SceneGraph(nodes, [], encoders, name="bathroom"))
+    found = grounder.ground("target @ object; object -- above -- sink")
+    assert found[0].node.id == 3 and 4 not in {r.node.id for r in found}
+    alone = grounder.ground("target @ thing")
+    assert {r.node.id for r in alone} == {1, 2, 3}
+    assert len({round(r.explanation["target"]["node_distance"], 6) for r in alone}) == 1
+    ablated = Grounder(grounder.graph, GroundingConfig(ablate=("scene_names",))).ground("target @ object")[0]
+    assert ablated.node.id == 1  # read as a label, "object" is that label

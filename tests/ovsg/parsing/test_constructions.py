@@ -909,6 +909,34 @@ def test_members_parts_and_placing_verbs(parser: OfflineParser, text: str, expec
         ("the clock is wall-mounted above the sofa", "target @ clock; clock -- on -- wall; clock -- above -- sofa"),
         ("a wall mounted clock above the sofa", "target @ wall mounted clock; wall mounted clock -- above -- sofa"),
         ("the mat that is seated at the foot of the bed", "target @ mat; mat -- at the foot of -- bed"),
+        # a target that names no kind is named by a later "it is a X", with all that was said of it
+        ("the object is on the sofa. it is a crate.", "target @ crate; crate -- on -- sofa"),
+        (
+            "the white item is by the sofa. it is a small crate.",
+            "target @ crate (small, white); crate (small, white) -- by -- sofa",
+        ),
+        ("the object is next to a crate. it is a crate.", "target @ crate; crate -- next to -- other crate"),
+        ("this is a crate. it is a small box.", "target @ crate (small)"),
+        # a description that opens with "it is <relation>" is about a thing named later, or never
+        ("it is on the sofa. it is a black crate.", "target @ crate (black); crate (black) -- on -- sofa"),
+        ("it is hung on the wall above the sofa.", "target @ object; object -- on -- wall; object -- above -- sofa"),
+        (
+            "it is wall mounted. under it a sofa can be seen.",
+            "target @ object; object -- on -- wall; sofa -- under -- object",
+        ),
+        # "and there is a Y <relation> it" brings in Y, placed by the target
+        (
+            "the crate is black and there is a lamp directly above it.",
+            "target @ crate (black); lamp -- above -- crate (black)",
+        ),
+        (
+            "the crate is by the sofa, and there is a lamp sitting on it.",
+            "target @ crate; crate -- by -- sofa; lamp -- on -- crate",
+        ),
+        (
+            "the crate is by the sofa and there is a crate to the left of it",
+            "target @ crate; crate -- by -- sofa; other crate -- left of -- crate",
+        ),
     ],
 )
 def test_openings_and_presented_things(parser: OfflineParser, text: str, expected: str) -> None:
