@@ -331,10 +331,11 @@ class _Reader:
         self.vocab = vocabulary
         names = lx.COMPOUND_NOUNS | lx.ROOM_WORDS | vocabulary.multiword_names()
         self.multiword = sorted({tuple(n.split()) for n in names if " " in n}, key=len, reverse=True)
-        self.scene_words = frozenset(
-            w for n in vocabulary.agents | vocabulary.regions | vocabulary.objects for w in n.split()
-        )
-        self.object_words = frozenset(w for n in vocabulary.objects for w in n.split())
+        self.scene_words = (
+            frozenset(w for n in vocabulary.agents | vocabulary.regions | vocabulary.objects for w in n.split())
+            - _FUNCTION_WORDS
+        )  # "boxes of paper" makes no noun of "of"
+        self.object_words = frozenset(w for n in vocabulary.objects for w in n.split()) - _FUNCTION_WORDS
         self.i = 0
         self.top: QueryNode | None = None  # what the sentence being read is about
         self.target: QueryNode | None = None
@@ -1168,6 +1169,8 @@ class _Reader:
             if word in lx.INTENSIFIERS and self._spatial_at(self.i) is None and self._relation_ahead(self.i + 1):
                 self.i += 1
                 continue
+            if word == "with" and (wall := self._wall_with()) is not None:
+                attach = wall  # "opposite the wall with the pictures": what is with it, is on that wall
             used = attach
             result = (
                 self._ordinal(attach)
@@ -1192,6 +1195,28 @@ class _Reader:
             if word not in lx.GLUE and word not in _ADVERBS:
                 self.ignored.append(self.toks[self.i])
             self.i += 1
+
+    def _wall_with(self) -> QueryNode | None:
+        """The wall just named before "with", when what follows is no part and no relation comes after it
+        ("the wall with the pictures", not "by the wall with wheels" or "against a wall with a radiator to
+        its left"); None otherwise."""
+        last = self.mentions[-1] if self.mentions else None
+        if last is None or last.key == (self.top or last).key or last.name.split()[-1] != "wall":
+            return None
+        if not self.words[self.i - 1].startswith("wall"):
+            return None
+        save, self.i = self.i, self.i + 1
+        held = self._noun_phrase()
+        after, self.i = self.i, save
+        if held is None or held.node.name.split()[-1] in lx.ENTITY_PARTS | lx.PART_WORDS:
+            return None
+        if self._at_word(after, "to", "on", "at", "in") and self._at_word(after + 1, *lx.PRONOUNS):
+            return None  # "with a radiator to its left"
+        while self._at_word(after, *lx.GLUE, *lx.INTENSIFIERS):
+            after += 1
+        if self._relation_ahead(after) or self._at_word(after, *lx.UNARY_DIRECTIONS, "above", "below"):
+            return None
+        return last
 
     def _past_minor_part_place(self) -> bool:
         """Past where on the entity a colour is ("in it", "on top", "on the edges"): not a relation. True
@@ -1231,6 +1256,8 @@ class _Reader:
         self.i += 1
         while self._at_word(self.i, *lx.GLUE, *lx.INTENSIFIERS, *_ADVERBS) and not self._relation_ahead(self.i):
             self.i += 1
+        if self._at_word(self.i, "any", "either", "all", "each") and self._at_word(self.i + 1, "of"):
+            self.i += 2  # "not any of the ones on the shelf": not the ones on the shelf
         save = self.i
         mention = self._noun_phrase() if not self._relation_ahead(self.i) else None
         if (
@@ -2768,6 +2795,8 @@ _TURNED_TO = frozenset({"leftmost", "rightmost", "frontmost", "backmost"})
 _TURN_VERBS = lx.FACE_VERBS | {"turned", "pointing", "pointed", "angled", "tilted", "rotated"}
 _RUN_ON_STOP_WORDS = frozenset({"that", "which", "who", "is", "are", "was", "were", "be", "has", "have", "with", "of"})
 #: Words after which an adjective says what the entity is like ("it is brown").
+#: Words of scene names that name nothing themselves ("boxes of paper", "table and chairs").
+_FUNCTION_WORDS = frozenset({"of", "and", "or", "the", "a", "an", "on", "in", "with", "for", "to", "by", "at"})
 #: Surfaces a thing is fixed to, said before the participle ("wall mounted", "ceiling-hung").
 _HOSTS = frozenset({"wall", "ceiling", "floor", "door", "counter", "desk", "table"})
 _HOST_PARTICIPLES = frozenset({"mounted", "hung", "hanging", "attached", "fixed", "bolted", "screwed"})

@@ -924,6 +924,23 @@ def test_members_parts_and_placing_verbs(parser: OfflineParser, text: str, expec
             "it is wall mounted. under it a sofa can be seen.",
             "target @ object; object -- on -- wall; sofa -- under -- object",
         ),
+        # "not any of the ones" is "not the ones"; a wall "with" things has them on it, unless they are placed
+        (
+            "the crate on the wall, not any of the ones on the shelf.",
+            "target @ crate; crate -- on -- wall; crate -- !on -- shelf",
+        ),
+        (
+            "the sofa opposite the wall with the pictures",
+            "target @ sofa; sofa -- opposite -- wall; picture -- near -- wall",
+        ),
+        (
+            "the sofa is against a wall with a crate to its left.",
+            "target @ sofa; sofa -- against -- wall; crate -- left of -- sofa",
+        ),
+        (
+            "the sofa against the wall with a crate sitting in front of it",
+            "target @ sofa; sofa -- against -- wall; crate -- in front of -- sofa",
+        ),
         # "and there is a Y <relation> it" brings in Y, placed by the target
         (
             "the crate is black and there is a lamp directly above it.",

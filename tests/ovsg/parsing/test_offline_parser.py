@@ -385,6 +385,14 @@ def test_a_scene_label_that_is_a_collective_stays_whole(parser: OfflineParser) -
     )
 
 
+def test_the_small_words_of_scene_labels_name_nothing(parser: OfflineParser) -> None:
+    """A room with "boxes of paper" makes no noun of "of" ("in the stack of two" is no anchor "of")."""
+    vocabulary = SceneVocabulary(objects=frozenset({"box", "boxes of paper"}))
+    assert parser.parse("its the top box in the stack of two", vocabulary) == parse_dsl(
+        "target @ box; box -- highest [superlative]"
+    )
+
+
 @pytest.mark.parametrize(
     "text, expected",
     [
