@@ -180,7 +180,7 @@ def read_query(text: str, vocabulary: SceneVocabulary | None = None) -> ParsedQu
         clean = without  # "Lower [bottom/behind] pillow on left": the aside is not read
     else:
         asides = []
-    tokens = _selection_first(_placed_on_host(_spelled(_tokens(clean), vocabulary)))
+    tokens = _selection_first(_placed_on_host(_without_degree_phrases(_spelled(_tokens(clean), vocabulary))))
     _check_known_words(text, tokens, vocabulary)
     reader = _Reader(text, tokens, vocabulary)
     reader.unread.extend(f"aside '{aside}'" for aside in asides)
@@ -238,6 +238,22 @@ def _spelled(tokens: list[_Tok], vocabulary: SceneVocabulary) -> list[_Tok]:
             out.append(replace(tok, word=spelt, lemma=spelt, tag="JJ"))
         else:
             out.append(tok)
+    return out
+
+
+def _without_degree_phrases(tokens: list[_Tok]) -> list[_Tok]:
+    """ "the table all the way on the right" is the table on the right: "(all) the way" before a place
+    says how far, which the superlative or relation after it already says."""
+    words = [t.word for t in tokens]
+    out: list[_Tok] = []
+    k = 0
+    while k < len(tokens):
+        start = k + (words[k] == "all")
+        if words[start : start + 2] == ["the", "way"] and start + 2 < len(words) and words[start + 2] in _HOW_FAR:
+            k = start + 2
+            continue
+        out.append(tokens[k])
+        k += 1
     return out
 
 
@@ -931,6 +947,15 @@ class _Reader:
             self.i = found[1]
         while self.i < len(self.words) and self.words[self.i] in lx.VIEW_PREPOSITIONS:
             self.i += 1
+        if self._at_word(self.i, "them", "those", "these", "it"):
+            # "the right-hand of the two doors, when facing them": the things of the kind just named;
+            # "right of the couch if you were facing it": the thing just named
+            plural = self.words[self.i] != "it"
+            named = self.kinds if plural else self.mentions
+            referent = named[-1] if named else self.target
+            if referent is not None:
+                self.i += 1
+                return referent
         mention = self._noun_phrase()
         if mention is not None and mention.node.name in lx.FACING_DIRECTIONS - lx.PART_WORDS:
             return None  # "look to your left": which way one turns, no entity
@@ -2797,6 +2822,8 @@ _RUN_ON_STOP_WORDS = frozenset({"that", "which", "who", "is", "are", "was", "wer
 #: Words after which an adjective says what the entity is like ("it is brown").
 #: Words of scene names that name nothing themselves ("boxes of paper", "table and chairs").
 _FUNCTION_WORDS = frozenset({"of", "and", "or", "the", "a", "an", "on", "in", "with", "for", "to", "by", "at"})
+#: Words after "all the way" that say where ("all the way to the left", "all the way in the back").
+_HOW_FAR = frozenset({"to", "on", "at", "in", "over", "up", "down", "back", "across", "left", "right", "towards"})
 #: Surfaces a thing is fixed to, said before the participle ("wall mounted", "ceiling-hung").
 _HOSTS = frozenset({"wall", "ceiling", "floor", "door", "counter", "desk", "table"})
 _HOST_PARTICIPLES = frozenset({"mounted", "hung", "hanging", "attached", "fixed", "bolted", "screwed"})

@@ -941,6 +941,18 @@ def test_members_parts_and_placing_verbs(parser: OfflineParser, text: str, expec
             "the sofa against the wall with a crate sitting in front of it",
             "target @ sofa; sofa -- against -- wall; crate -- in front of -- sofa",
         ),
+        # "all the way" says how far, which the place after it says already
+        ("the crate all the way on the right", "target @ crate; crate -- rightmost [superlative]"),
+        ("the crate is all the way to the left of the sofa", "target @ crate; crate -- left of -- sofa"),
+        # a viewer facing "them" faces the kind just named; facing "it", the thing just named
+        (
+            "the right-hand of the two crates, when facing them.",
+            "target @ crate; crate -- rightmost [superlative]; view @ -> crate",
+        ),
+        (
+            "the crate right of the sofa if you were facing it",
+            "target @ crate; crate -- right of -- sofa; view @ -> sofa",
+        ),
         # "and there is a Y <relation> it" brings in Y, placed by the target
         (
             "the crate is black and there is a lamp directly above it.",
