@@ -55,6 +55,17 @@ def sizes(boxes: np.ndarray) -> np.ndarray:
     return boxes[..., 3:] - boxes[..., :3]
 
 
+def largest_face(boxes: np.ndarray) -> np.ndarray:
+    """Area of each box's largest face: how big a thing looks (a low coffee table by its top, a wardrobe
+    by its front), which people judge "large" and "small" by, more than by volume.
+
+    Shapes: boxes (..., 6) -> (...).
+    """
+    e = np.maximum(sizes(boxes), 1e-3)
+    x, y, z = e[..., 0], e[..., 1], e[..., 2]
+    return np.maximum(np.maximum(x * y, x * z), y * z)
+
+
 def box_iou(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """3D IoU of axis-aligned boxes, broadcast over leading dims.
 

@@ -27,9 +27,10 @@ from typing import Literal, TypedDict
 
 import numpy as np
 
+from ovsg.graph.box import largest_face
 from ovsg.word_tables import WordTables
 
-Measure = Literal["volume", "height", "length", "breadth"]
+Measure = Literal["size", "height", "length", "breadth"]
 
 
 class _Shade(TypedDict):
@@ -151,16 +152,16 @@ def attribute_distances(reading: AttributeReading, boxes: np.ndarray, colours: n
         if known.sum() >= 2:
             delta_e = np.linalg.norm(srgb_to_lab(colours[known]) - reading.colour, axis=1)
             out[known] += _relative(delta_e, COLOUR_FLOOR, COLOUR_WEIGHT)
-    sizes = np.maximum(boxes[:, 3:] - boxes[:, :3], 1e-6)  # (M, 3)
     for measure, sign in reading.sizes:
-        out += _relative(-sign * np.log(_measure(sizes, measure)), SIZE_FLOOR, SIZE_WEIGHT)
+        out += _relative(-sign * np.log(_measure(boxes, measure)), SIZE_FLOOR, SIZE_WEIGHT)
     return out
 
 
-def _measure(sizes: np.ndarray, measure: Measure) -> np.ndarray:
-    """A box measure. Shapes: (M, 3) extents -> (M,)."""
-    if measure == "volume":
-        return sizes.prod(axis=1)
+def _measure(boxes: np.ndarray, measure: Measure) -> np.ndarray:
+    """A box measure. Shapes: (M, 6) -> (M,)."""
+    if measure == "size":
+        return largest_face(boxes)
+    sizes = np.maximum(boxes[:, 3:] - boxes[:, :3], 1e-6)  # (M, 3)
     if measure == "height":
         return sizes[:, 2]
     footprint = np.sort(sizes[:, :2], axis=1)

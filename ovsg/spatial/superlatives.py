@@ -14,7 +14,7 @@ from functools import lru_cache
 
 import numpy as np
 
-from ovsg.graph.box import centers, sizes
+from ovsg.graph.box import centers, largest_face, sizes
 from ovsg.spatial.keywords import UnknownPhraseError
 from ovsg.spatial.rules import proximity
 
@@ -37,8 +37,8 @@ _WORDS: dict[str, Superlative] = {}
 for _words, _sup in [
     ("closest nearest closer nearer", Superlative("distance", False, 0.5)),
     ("farthest furthest farther further", Superlative("distance", True, 0.5)),
-    ("largest biggest larger bigger", Superlative("log_volume", True, 0.5)),
-    ("smallest tiniest smaller", Superlative("log_volume", False, 0.5)),
+    ("largest biggest larger bigger", Superlative("log_size", True, 0.5)),
+    ("smallest tiniest smaller", Superlative("log_size", False, 0.5)),
     ("tallest taller", Superlative("height", True, 0.2)),
     ("shortest shorter", Superlative("height", False, 0.2)),
     ("highest higher topmost uppermost", Superlative("z", True, 0.2)),
@@ -79,8 +79,8 @@ def goodness(
         if anchor is None:
             raise ValueError("this superlative compares distances to an anchor, but none was given")
         value = proximity(subject, anchor)
-    elif sup.measure == "log_volume":
-        value = np.log(np.prod(np.maximum(sizes(subject), 1e-3), axis=1)) / 3.0
+    elif sup.measure == "log_size":
+        value = np.log(largest_face(subject)) / 2.0  # in log metres, as the other measures
     elif sup.measure == "height":
         value = sizes(subject)[:, 2]
     elif sup.measure == "length":  # the longer side of the footprint

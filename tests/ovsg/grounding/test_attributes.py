@@ -9,6 +9,7 @@ from ovsg.graph.scene_graph import Node, SceneGraph
 from ovsg.grounding.attributes import attribute_distances, colour_of, read_attributes, srgb_to_lab
 from ovsg.grounding.config import GroundingConfig
 from ovsg.grounding.engine import Grounder
+from ovsg.spatial.superlatives import goodness, read_superlative
 
 BROWN, WHITE, BLUE, GREY = (110, 80, 60), (200, 200, 195), (60, 70, 140), (100, 100, 100)
 
@@ -36,7 +37,7 @@ def test_colour_words_shades_and_aliases() -> None:
 def test_reading_splits_colour_size_and_the_rest() -> None:
     reading = read_attributes(("blue", "large", "open", "white"))
     np.testing.assert_allclose(reading.colour, (colour_of("blue") + colour_of("white")) / 2)  # one mixed colour
-    assert reading.sizes == (("volume", 1),)
+    assert reading.sizes == (("size", 1),)
     assert reading.colour_words == ("blue", "white") and reading.kept == ("open",)
     assert not read_attributes(("wooden",)).scores_anything
 
@@ -57,8 +58,20 @@ def test_size_words_rank_the_peers_by_their_measure() -> None:
     def best(word: str) -> int:
         return int(attribute_distances(read_attributes((word,)), boxes, colours).argmin())
 
-    assert best("large") == 2 and best("small") == 0 and best("tall") == 2 and best("short") == 1
+    assert best("small") == 0 and best("tall") == 2 and best("short") == 1
     assert best("long") == 1 and best("skinny") == 2 and best("thick") == 1
+    # "large" is how big it looks: the low table's top (0.6 m2) over the pole's side (0.54 m2), though the
+    # pole has more volume
+    assert best("large") == 1
+
+
+def test_the_larger_of_two_is_the_one_that_looks_bigger() -> None:
+    """Two coffee tables of ScanNet scene0160_00: the tall narrow one has more volume, the low wide one the
+    larger top, and it is "the large coffee table" of its description."""
+    boxes = np.stack([box(0, size=(0.65, 1.26, 0.48)), box(2, size=(0.95, 1.29, 0.24))])
+    colours = np.full((2, 3), np.nan)
+    assert int(attribute_distances(read_attributes(("large",)), boxes, colours).argmin()) == 1
+    assert int(goodness(read_superlative("largest"), boxes).argmax()) == 1
 
 
 def test_nothing_to_compare_gives_no_term() -> None:
