@@ -969,6 +969,9 @@ class _Reader:
         self.mentions.append(mention.node)
         if mention.count >= 2:
             self.kinds.append(mention.node)
+        found = self._relation_phrase_at(self.i) if not spatial else None
+        if found is not None and not found[0].inverse:
+            self._spatial(mention.node)  # "face the desk close to the whiteboard": that desk
         while self._at_word(self.i, "with") and self._noun_phrase_ahead(self.i + 1):  # "the couches with the pillows"
             self.i += 1
             things = self._noun_phrase()

@@ -941,6 +941,15 @@ def test_members_parts_and_placing_verbs(parser: OfflineParser, text: str, expec
             "the sofa against the wall with a crate sitting in front of it",
             "target @ sofa; sofa -- against -- wall; crate -- in front of -- sofa",
         ),
+        # what the viewer faces may be placed by a relation of its own
+        (
+            "facing the sofa by the window, the crate on the right",
+            "target @ crate; sofa -- by -- window; crate -- rightmost [superlative]; view @ -> sofa",
+        ),
+        (
+            "the crate on the right, facing the wall with two crates on it.",
+            "target @ crate; crate -- rightmost [superlative]; crate -- on -- wall; view @ -> wall",
+        ),
         # "all the way" says how far, which the place after it says already
         ("the crate all the way on the right", "target @ crate; crate -- rightmost [superlative]"),
         ("the crate is all the way to the left of the sofa", "target @ crate; crate -- left of -- sofa"),
