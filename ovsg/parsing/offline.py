@@ -68,6 +68,13 @@ _MODIFIER_TAGS = frozenset({"JJ", "JJR", "VBN", "VBG"})
 _MISTAGGED = frozenset({"PRP", "VB", "VBP", "VBZ", "VBD", "RB", "JJR"})
 #: Tags of words a command or question opens with ("go get", "could you", "I think").
 _OPENING_TAGS = frozenset({"VB", "VBP", "VBD", "MD", "UH", "WRB", "EX", "PRP", "RB", "RP", "TO", "WP", "WDT"})
+#: A word mistyped as another English word, told by the word after it: (word, next) -> (meant, tag).
+_MISTYPED = {
+    ("closes", "to"): ("closest", "JJS"),
+    ("closests", "to"): ("closest", "JJS"),
+    ("closed", "to"): ("close", "RB"),
+    ("a", "the"): ("at", "IN"),
+}
 _CONTRACTIONS = {"n't": "not", "'m": "am", "'re": "are", "'ve": "have", "'d": "would", "'ll": "will", "wo": "will"}
 _ADVERBS = frozenset({"really", "truly", "also", "most", "absolutely", "just", "secretly", "especially", "still"})
 
@@ -202,6 +209,10 @@ def _tokens(text: str) -> list[_Tok]:
         if word == "ca" and i + 1 < len(doc) and doc[i + 1].text.lower() == "n't":
             word = "can"
         word = _CONTRACTIONS.get(word, word)
+        tag = t.tag_
+        following = doc[i + 1].text.lower() if i + 1 < len(doc) else ""
+        if (word, following) in _MISTYPED:
+            word, tag = _MISTYPED[word, following]  # "closes to the sink": closest to it
         if word == "'s" and len(out) > 1 and out[-1].word == "it" and out[-2].tag in {"IN", "TO"}:
             out[-1] = replace(out[-1], word="its", text="its", tag="PRP$", lemma="its")  # "on it's left": its
             continue
@@ -209,7 +220,7 @@ def _tokens(text: str) -> list[_Tok]:
             continue  # a doubled word: "next to to the desk"
         if word == "ones":  # "the ones in the corner": "one" standing for a kind
             word = "one"
-        out.append(_Tok(word, raw, t.tag_, t.lemma_.lower(), raw[:1].isupper() and not raw.isupper(), initial, joined))
+        out.append(_Tok(word, raw, tag, t.lemma_.lower(), raw[:1].isupper() and not raw.isupper(), initial, joined))
         initial = word in _SENTENCE_END
         joined = False
     return out
@@ -466,6 +477,8 @@ class _Reader:
         shortened = target.name.endswith(" " + node.name) or (
             target.name.startswith(node.name + " ") and bool(self.vocab.objects) and node.name not in self.vocab.objects
         )  # "the counter" for the kitchen counter; "the wardrobe" for the wardrobe closet, not "the tv" for a tv stand
+        # "the little armchair. the chair is on the right": the word the target's name is built on
+        shortened = shortened or (len(node.name) >= 4 and " " not in target.name and target.name.endswith(node.name))
         if node.name.replace(" ", "") != target.name.replace(" ", "") and not (merge and shortened):
             return False  # an anchor "the table" is not the end table, a later "The table is ..." is
         have = {*target.attributes, *self.grown.get(target.key, ())}

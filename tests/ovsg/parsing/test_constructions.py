@@ -941,6 +941,17 @@ def test_members_parts_and_placing_verbs(parser: OfflineParser, text: str, expec
             "the sofa against the wall with a crate sitting in front of it",
             "target @ sofa; sofa -- against -- wall; crate -- in front of -- sofa",
         ),
+        # a word mistyped as another word, told by the word after it
+        ("the crate closes to the sofa", "target @ crate; crate -- closest to [superlative] -- sofa"),
+        ("the crate is closed to the sofa", "target @ crate; crate -- close to -- sofa"),
+        ("the crate is a the corner of the sofa", "target @ crate; crate -- at the corner of -- sofa"),
+        ("the closet to the left of the sofa", "target @ closet; closet -- left of -- sofa"),
+        # a later sentence may name the target by the word its one-word name is built on
+        (
+            "the little armchair. the chair is in the corner.",
+            "target @ armchair (little); armchair (little) -- in -- corner {region}",
+        ),
+        ("the armchair is next to the chair", "target @ armchair; armchair -- next to -- chair"),
         # what the viewer faces may be placed by a relation of its own
         (
             "facing the sofa by the window, the crate on the right",
