@@ -577,6 +577,14 @@ class _Reader:
             elif not about_target:
                 save = self.i
                 mention = self._noun_phrase()
+                if (
+                    mention is not None
+                    and mention.owner is not None
+                    and mention.node.name.split()[0] in lx.PART_WORDS | lx.ENTITY_PARTS
+                    and self._names_target(QueryNode(mention.owner.name, self.target.type), merge=True)
+                ):
+                    self._modifiers(self.target)  # "the chair's back is against the wall": where its part is, it is
+                    return self._sentence_end()
                 named = self._named_after_copula() if mention and mention.node.name in lx.GENERIC_NOUNS else None
                 if named is not None and not self._restates_target(named):
                     # "the highlighted object is the black office chair": what the speaker meant
@@ -1351,6 +1359,15 @@ class _Reader:
             if word not in lx.ANCHORED_SUPERLATIVES:
                 self.i = end
                 self._add(self.top or attach, word, None, "superlative", rank=rank)
+                side = _SIDE_OF.get(word)
+                if side is not None and self._at_word(end, "of") and self._noun_phrase_ahead(end + 1):
+                    self.i = end + 1  # "the furthest to the right of the door": right of it, the rightmost
+                    anchor = self._anchor(attach)
+                    assert anchor is not None  # a noun phrase is ahead
+                    if anchor.name == attach.name or anchor.name == _other(attach).name:
+                        return attach, None  # "furthest to the left of the two doors": the doors it is one of
+                    self._add(attach, side, anchor)
+                    return self._next_attach(attach, anchor), None
                 return attach, None
             if self._at_word(end, "one") and self._at_word(end + 1, "to", "from"):
                 end += 2  # "the second closest one to the whiteboard"
@@ -1730,6 +1747,8 @@ class _Reader:
         top = self.top or attach
         if anchor.name == f"other {top.name}" and attach.name != top.name:
             attach = top  # "the pillow on the shelf that is next to the other pillows": the pillow is, not the shelf
+        elif anchor.name == f"other {attach.name}" and attach.key != top.key and _names_a_part(phrase):
+            attach, anchor = top, attach  # "under a table at the head of the table": at that table's head
         if self._at_word(save, "with") and self._at_word(save + 1, "its", "their"):
             attach = top  # "the chair at the table with its back to the wall": the chair's back
         self.last_relation = (attach, phrase)
@@ -2835,7 +2854,17 @@ _MADE_OF = lx.compile_pattern("made|built|constructed out? of|from")
 _TURNED_TO = frozenset({"leftmost", "rightmost", "frontmost", "backmost"})
 _TURN_VERBS = lx.FACE_VERBS | {"turned", "pointing", "pointed", "angled", "tilted", "rotated"}
 _RUN_ON_STOP_WORDS = frozenset({"that", "which", "who", "is", "are", "was", "were", "be", "has", "have", "with", "of"})
+
+
 #: Words after which an adjective says what the entity is like ("it is brown").
+def _names_a_part(phrase: str) -> bool:
+    """Whether a relation places a thing at a part of its anchor ("at the head of", "on the left side of")."""
+    words = phrase.split()
+    return words[-1:] == ["of"] and bool(set(words) & _PLACES_ON_AN_ENTITY | set(words) & lx.PART_WORDS)
+
+
+#: The relation a side superlative holds to an anchor after "of" ("furthest to the left of the door").
+_SIDE_OF = {"leftmost": "left of", "rightmost": "right of"}
 #: Words of scene names that name nothing themselves ("boxes of paper", "table and chairs").
 _FUNCTION_WORDS = frozenset({"of", "and", "or", "the", "a", "an", "on", "in", "with", "for", "to", "by", "at"})
 #: Words after "all the way" that say where ("all the way to the left", "all the way in the back").

@@ -941,6 +941,27 @@ def test_members_parts_and_placing_verbs(parser: OfflineParser, text: str, expec
             "the sofa against the wall with a crate sitting in front of it",
             "target @ sofa; sofa -- against -- wall; crate -- in front of -- sofa",
         ),
+        # "furthest on / to the left" is the leftmost; "of" an anchor after it, left of that anchor too
+        (
+            "the crate is against the wall. it is the one furthest on the left.",
+            "target @ crate; crate -- against -- wall; crate -- leftmost [superlative]",
+        ),
+        (
+            "the crate furthest to the right of the sofa",
+            "target @ crate; crate -- rightmost [superlative]; crate -- right of -- sofa",
+        ),
+        ("the crate furthest to the left of the two crates", "target @ crate; crate -- leftmost [superlative]"),
+        # a part of the anchor just named is a part of that anchor, not of another of its kind
+        (
+            "a stool is under a table at the head of the table.",
+            "target @ stool; stool -- under -- table; stool -- at the head of -- table",
+        ),
+        (
+            "the lamp on the table next to the table",
+            "target @ lamp; lamp -- on -- table; table -- next to -- other table",
+        ),
+        # where a part of the target is ("the chair's back"), the target is
+        ("this is a crate. the crate's side is against the wall.", "target @ crate; crate -- against -- wall"),
         # a word mistyped as another word, told by the word after it
         ("the crate closes to the sofa", "target @ crate; crate -- closest to [superlative] -- sofa"),
         ("the crate is closed to the sofa", "target @ crate; crate -- close to -- sofa"),
