@@ -512,6 +512,9 @@ class _Reader:
         self._after_noun_phrase(mention)
         self._modifiers(mention.node)
         self.unread.append(f"the sentence shape (the target '{mention.node.name}' was taken as the first thing named)")
+        self.i += 1  # past the sentence end: the later sentences are about the target, read as such
+        while self.i < len(self.toks):
+            self._sentence()
 
     def _sentence(self) -> None:
         if self.target is None:

@@ -941,6 +941,12 @@ def test_members_parts_and_placing_verbs(parser: OfflineParser, text: str, expec
             "the sofa against the wall with a crate sitting in front of it",
             "target @ sofa; sofa -- against -- wall; crate -- in front of -- sofa",
         ),
+        # when no sentence has the shape of a description, the sentences after the one whose first thing
+        # named is taken for the target are still read as about it
+        (
+            "under the wooden crate and chairs. it is by the sofa.",
+            "target @ crate (wooden); crate (wooden) -- by -- sofa",
+        ),
         # "furthest on / to the left" is the leftmost; "of" an anchor after it, left of that anchor too
         (
             "the crate is against the wall. it is the one furthest on the left.",
