@@ -549,6 +549,9 @@ class Grounder:
             if look is None and self.config.frame != "world" and sup.measure != "middle":
                 look = self._look_at(candidates[fitting])
             good = goodness(sup, boxes[candidates], look=look)
+            if sup.measure == "middle" and look is None and fitting.sum() < 3:
+                # two have no middle one: "the ottoman in the middle" is the one nearer the room's middle
+                good = -np.linalg.norm(self.graph.centers[candidates, :2] - self._room_xy, axis=1)
             # rank r ("second from the left"): the r-th best measure is the one to match
             counted = good[fitting]
             wanted = _ranked_best(counted, np.zeros(len(counted), dtype=np.int64), 1, neighbour.edge.rank)[0]

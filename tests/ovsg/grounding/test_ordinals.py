@@ -60,6 +60,23 @@ def test_the_middle_of_a_row_that_runs_north_without_a_viewer(encoders):
     assert top[0].node.id == 3 and top[0].score > top[1].score
 
 
+def test_of_two_the_middle_one_is_nearer_the_middle_of_the_room(encoders):
+    """Two ottomans have no middle one between them; "the ottoman in the middle" is the one nearer the
+    room's middle (the median of the objects), not a tie."""
+    things = [
+        {"id": 1, "label": "ottoman", "box": {"center": [0.6, 0.6, 0.2], "size": [0.5, 0.5, 0.4]}},
+        {"id": 2, "label": "ottoman", "box": {"center": [2.4, 2.1, 0.2], "size": [0.5, 0.5, 0.4]}},
+        *(
+            {"id": 10 + k, "label": label, "box": {"center": xy + [0.5], "size": [0.6, 0.6, 1.0]}}
+            for k, (label, xy) in enumerate([("sofa", [2.0, 2.0]), ("lamp", [3.0, 3.0]), ("table", [2.5, 1.5])])
+        ),
+    ]
+    doc = {"format": "ovsg-scene", "version": 1, "name": "lounge", "objects": things}
+    graph = parse_scene(doc, source="lounge.json").build(encoders)
+    top = Grounder(graph, GroundingConfig()).ground("target @ ottoman; ottoman -- middle [superlative]")
+    assert top[0].node.id == 2 and top[0].score > top[1].score
+
+
 @pytest.fixture(scope="module")
 def hall(encoders):
     """Four chairs west to east (ids 1-4), a door west of them (id 7)."""
