@@ -915,6 +915,13 @@ class _Reader:
                     self.i += 1  # "when you walk in from the door", "coming through the door": where one enters
                 self.i += word in lx.STAND_VERBS and self._at_word(self.i, "from")
                 position = self._viewed_entity(spatial=True) or position
+                if (
+                    position is not None
+                    and position.type == "region"
+                    and self._at_word(self.i, "through", "from", "via")
+                ):
+                    self.i += 1  # "enter the room through the double doors": where one comes in is the doors
+                    position = self._viewed_entity() or position
             elif word in {"and", ","} and self.i + 1 < len(self.words) and self.words[self.i + 1] in lx.FACE_VERBS:
                 self.i += 1
             else:
@@ -1205,6 +1212,8 @@ class _Reader:
             if self.viewpoint is None and self._viewer_clause_at(self.i) and self._viewpoint():
                 attach, described, repeat = top, top, None  # "the window on the left, when facing the windows"
                 continue
+            if self.viewpoint is not None and self._viewer_clause_at(self.i) and self._clause_says_no_more():
+                continue  # "entering through the doors, the window to the right when you walk in": said already
             if word in {"not", "never"}:
                 self._denied(attach)
                 continue
@@ -1289,6 +1298,18 @@ class _Reader:
             self.i = save
             return False
         return part in _PARTS_WITH_OWN_COLOUR
+
+    def _clause_says_no_more(self) -> bool:
+        """Past a second viewer clause that names nothing ("when you walk in"), to its comma or sentence end;
+        False (cursor unmoved) when it names a thing."""
+        end = self.i
+        while end < len(self.toks) and self.words[end] not in _SENTENCE_END | {","}:
+            end += 1
+        viewer = lx.VIEWER_WORDS | lx.STAND_VERBS | lx.FACE_VERBS | {"in", "into", "up", "around"}
+        if any(self._noun_phrase_ahead(k) and self.words[k] not in viewer for k in range(self.i + 1, end)):
+            return False
+        self.i = end
+        return True
 
     def _viewer_clause_at(self, i: int) -> bool:
         """ "when facing", "if you are standing at", ", facing": a viewer clause inside the description."""

@@ -504,7 +504,7 @@ def test_names_read_against_the_scene(text: str, expected: str) -> None:
         # a viewer clause before the selection phrase ends at its comma, whatever it names
         (
             "When you enter the study through the hall, you will find the easel on your right",
-            "target @ easel; easel -- rightmost [superlative]; view @ study {region}",
+            "target @ easel; easel -- rightmost [superlative]; view @ hall {region}",
         ),
         # "it is the X" in a later sentence names the target when X is another kind of thing
         (
@@ -940,6 +940,15 @@ def test_members_parts_and_placing_verbs(parser: OfflineParser, text: str, expec
         (
             "the sofa against the wall with a crate sitting in front of it",
             "target @ sofa; sofa -- against -- wall; crate -- in front of -- sofa",
+        ),
+        # one comes in where one enters a room through; a second viewer clause that names nothing says no more
+        (
+            "if you were to enter the room through the double doors, choose the crate to the right when you walk in.",
+            "target @ crate; crate -- rightmost [superlative]; view @ door (double)",
+        ),
+        (
+            "when you enter the kitchen from the hallway, the crate on the left",
+            "target @ crate; crate -- leftmost [superlative]; view @ hallway {region}",
         ),
         # when no sentence has the shape of a description, the sentences after the one whose first thing
         # named is taken for the target are still read as about it
