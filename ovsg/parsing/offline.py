@@ -1523,6 +1523,8 @@ class _Reader:
                     break
                 self._grow_by_part(attach, more.node)
             return attach, None
+        if thing.node.name == attach.name and thing.node.type == attach.type:
+            thing = replace(thing, node=_other(thing.node))  # "the chair, with a chair to its right": another one
         self._after_noun_phrase(thing)
         self._nested_with(thing.node, negated)  # "a container with a blue lid": the lid is the container's
         things = [thing.node]
@@ -2047,6 +2049,9 @@ class _Reader:
                     member = self._noun_phrase()
                     assert member is not None  # a noun phrase is ahead
                     return replace(member, count=1)
+                if word == "one" and self._tag_at(i + 1) in _NOUN_TAGS and self._is_noun(i + 1):
+                    i += 1  # "on one wall": a wall
+                    continue
                 if word in _DEGREE_WORDS and self._tag_at(i + 1) in {"JJ", "JJR", "VBN"}:
                     i += 1  # "the very large table"
                     continue

@@ -941,6 +941,11 @@ def test_members_parts_and_placing_verbs(parser: OfflineParser, text: str, expec
             "the sofa against the wall with a crate sitting in front of it",
             "target @ sofa; sofa -- against -- wall; crate -- in front of -- sofa",
         ),
+        # "with a Y <relation> it" where Y is of the target's kind is another one, placed by the target;
+        # "on one wall" is on a wall
+        ("the crate, with a crate to the right of it.", "target @ crate; other crate -- right of -- crate"),
+        ("the crate with one crate on top of it", "target @ crate; other crate -- on top of -- crate"),
+        ("the crate on one wall", "target @ crate; crate -- on -- wall"),
         # one comes in where one enters a room through; a second viewer clause that names nothing says no more
         (
             "if you were to enter the room through the double doors, choose the crate to the right when you walk in.",
