@@ -941,6 +941,9 @@ def test_members_parts_and_placing_verbs(parser: OfflineParser, text: str, expec
             "the sofa against the wall with a crate sitting in front of it",
             "target @ sofa; sofa -- against -- wall; crate -- in front of -- sofa",
         ),
+        # a part of an anchor may be told apart by "outer", "inner", "opposite"
+        ("the stool at the outer corner of the table", "target @ stool; stool -- at the outer corner of -- table"),
+        ("the stool on the opposite side of the table", "target @ stool; stool -- on the opposite side of -- table"),
         # "with a Y <relation> it" where Y is of the target's kind is another one, placed by the target;
         # "on one wall" is on a wall
         ("the crate, with a crate to the right of it.", "target @ crate; other crate -- right of -- crate"),
