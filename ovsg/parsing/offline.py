@@ -876,6 +876,9 @@ class _Reader:
             tok.tag not in _OPENING_TAGS
             or tok.word in self.scene_words
             or tok.word in lx.NEGATION_WORDS
+            or (
+                tok.word in lx.ATTRIBUTE_WORDS and self.i > 0 and self.words[self.i - 1] in _COPULAS
+            )  # "it is square shaped"
             or (tok.word in {"left", "right"} and self._noun_at(self.i + 1, allow_one=True))  # "left pillow on ..."
             or self._relation_ahead(self.i)
         ):

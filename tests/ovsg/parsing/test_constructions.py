@@ -941,6 +941,8 @@ def test_members_parts_and_placing_verbs(parser: OfflineParser, text: str, expec
             "the sofa against the wall with a crate sitting in front of it",
             "target @ sofa; sofa -- against -- wall; crate -- in front of -- sofa",
         ),
+        # a shape word after a copula is what the thing is like, even where the tagger took it for an adverb
+        ("the ottoman. it is square shaped.", "target @ ottoman (square-shaped)"),
         # a part of an anchor may be told apart by "outer", "inner", "opposite"
         ("the stool at the outer corner of the table", "target @ stool; stool -- at the outer corner of -- table"),
         ("the stool on the opposite side of the table", "target @ stool; stool -- on the opposite side of -- table"),
