@@ -1450,6 +1450,10 @@ class _Reader:
             if first is None:
                 self.i = save
                 return None
+            if first.count >= 2 and first.group and first.node.name == attach.name and k in lx.BETWEEN_NEEDS_TWO:
+                self._after_noun_phrase(first)  # "in the middle of a row of monitors": the middle one of its kind
+                self._add(self.top or attach, "middle", None, "superlative")
+                return attach, None
             if first.count >= 2:
                 anchors = (first.node, first.node)
             elif self._at_word(self.i, "and") and self._noun_phrase_ahead(self.i + 1):

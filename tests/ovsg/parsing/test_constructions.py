@@ -941,6 +941,15 @@ def test_members_parts_and_placing_verbs(parser: OfflineParser, text: str, expec
             "the sofa against the wall with a crate sitting in front of it",
             "target @ sofa; sofa -- against -- wall; crate -- in front of -- sofa",
         ),
+        # "in the middle of a row of" its own kind is the middle one; "pulled up to" is at; "rainbow" is a colour
+        (
+            "there is a white crate. it is in the middle of a row of crates on the sofa.",
+            "target @ crate (white); crate (white) -- middle [superlative]; crate (white) -- on -- sofa",
+        ),
+        ("the crate is in the middle of a row of crates", "target @ crate; crate -- middle [superlative]"),
+        ("the stool in the middle of the two sofas", "target @ stool; stool -- between -- sofa & sofa"),
+        ("the stool pulled up to the bar", "target @ stool; stool -- at -- bar"),
+        ("the small, rainbow mat", "target @ mat (rainbow, small)"),
         # a shape word after a copula is what the thing is like, even where the tagger took it for an adverb
         ("the ottoman. it is square shaped.", "target @ ottoman (square-shaped)"),
         # a part of an anchor may be told apart by "outer", "inner", "opposite"
