@@ -1848,6 +1848,8 @@ class _Reader:
             return attach, None
         if whole.count >= 2 and whole.node.name.split()[-1] == attach.name.split()[-1]:
             return attach, None  # "the furthest left one out of the three tables": the ones it is picked from
+        if whole.group and whole.node.name.split()[-1] in lx.COLLECTIVE_NOUNS:
+            return attach, None  # "toward the middle of the long row": the row it is one of
         self._add(attach, "in", whole.node)
         return self._next_attach(attach, whole.node), None
 

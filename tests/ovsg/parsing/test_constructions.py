@@ -949,6 +949,7 @@ def test_members_parts_and_placing_verbs(parser: OfflineParser, text: str, expec
         ("the crate is in the middle of a row of crates", "target @ crate; crate -- middle [superlative]"),
         ("the stool in the middle of the two sofas", "target @ stool; stool -- between -- sofa & sofa"),
         ("the stool pulled up to the bar", "target @ stool; stool -- at -- bar"),
+        ("these crates are toward the middle of the long row.", "target @ crate; crate -- middle [superlative]"),
         ("the small, rainbow mat", "target @ mat (rainbow, small)"),
         # a shape word after a copula is what the thing is like, even where the tagger took it for an adverb
         ("the ottoman. it is square shaped.", "target @ ottoman (square-shaped)"),
