@@ -927,6 +927,10 @@ class _Reader:
                     position = self._viewed_entity() or position
             elif word in {"and", ","} and self.i + 1 < len(self.words) and self.words[self.i + 1] in lx.FACE_VERBS:
                 self.i += 1
+            elif word in {"and", ","} and self._at_word(self.i + 1, "turn") and self._at_word(self.i + 2, *_TURNS):
+                # "if you come down the stairs and turn left": a turn, which the viewpoint cannot state
+                self.unread.append(f"'turn {self.words[self.i + 2]}': a turn, which the viewpoint cannot state")
+                self.i += 3
             else:
                 break
         if position is None and facing is None:
@@ -2901,6 +2905,8 @@ def _names_a_part(phrase: str) -> bool:
     return words[-1:] == ["of"] and bool(set(words) & _PLACES_ON_AN_ENTITY | set(words) & lx.PART_WORDS)
 
 
+#: Where a viewer turns ("and turn left").
+_TURNS = frozenset({"left", "right", "around"})
 #: The relation a side superlative holds to an anchor after "of" ("furthest to the left of the door").
 _SIDE_OF = {"leftmost": "left of", "rightmost": "right of"}
 #: Words of scene names that name nothing themselves ("boxes of paper", "table and chairs").

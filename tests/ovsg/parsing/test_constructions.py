@@ -961,6 +961,15 @@ def test_members_parts_and_placing_verbs(parser: OfflineParser, text: str, expec
         ("the crate, with a crate to the right of it.", "target @ crate; other crate -- right of -- crate"),
         ("the crate with one crate on top of it", "target @ crate; other crate -- on top of -- crate"),
         ("the crate on one wall", "target @ crate; crate -- on -- wall"),
+        # one comes down or up the stairs to stand at them; a turn after it is reported, not read
+        (
+            "if you come down the stairs, the crate is under the window",
+            "target @ crate; crate -- under -- window; view @ stairs",
+        ),
+        (
+            "the crate. if you come down the stairs and turn left the crate is under the window.",
+            "target @ crate; crate -- under -- window; view @ stairs",
+        ),
         # one comes in where one enters a room through; a second viewer clause that names nothing says no more
         (
             "if you were to enter the room through the double doors, choose the crate to the right when you walk in.",
