@@ -340,11 +340,11 @@ class Grounder:
         nodes = self.graph.of_type(node.type)
         if len(nodes) == 0:
             return nodes, np.zeros(0), np.zeros(0)
-        if node.type == "object" and node.name in _KINDLESS_NAMES and self.config.uses("scene_names"):
-            # "the object on the wall": any kind of thing, but not the room's shell
-            shell = np.array([self.graph.nodes[n].text.split()[-1].lower() in _ROOM_SHELL for n in nodes], dtype=float)
-            return nodes, shell, shell
         encoder, labels = self.graph.encoders.for_node_type(node.type), self.graph.labels(node.type)
+        if node.type == "object" and node.name in _KINDLESS_NAMES and self.config.uses("scene_names"):
+            # "the object on the wall": any kind of thing, but not the room's shell (read once per label)
+            shell = np.array([text.split()[-1].lower() in _ROOM_SHELL for text in labels.texts], dtype=float)
+            return nodes, shell[labels.of_node], shell[labels.of_node]
         reading = read_attributes(node.attributes) if self.config.uses("attributes") else None
         kept = replace(node, attributes=reading.kept).described if reading else node.described
         reads_kept = np.ones(len(nodes), dtype=bool)
@@ -548,10 +548,11 @@ class Grounder:
                 raise GroundingError(f"the superlative {neighbour.edge.phrase!r} takes no reference entity")
             if look is None and self.config.frame != "world" and sup.measure != "middle":
                 look = self._look_at(candidates[fitting])
-            good = goodness(sup, boxes[candidates], look=look)
             if sup.measure == "middle" and look is None and fitting.sum() < 3:
                 # two have no middle one: "the ottoman in the middle" is the one nearer the room's middle
                 good = -np.linalg.norm(self.graph.centers[candidates, :2] - self._room_xy, axis=1)
+            else:
+                good = goodness(sup, boxes[candidates], look=look)
             # rank r ("second from the left"): the r-th best measure is the one to match
             counted = good[fitting]
             wanted = _ranked_best(counted, np.zeros(len(counted), dtype=np.int64), 1, neighbour.edge.rank)[0]
