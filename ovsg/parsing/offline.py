@@ -273,14 +273,8 @@ def _placed_on_host(tokens: list[_Tok]) -> list[_Tok]:
     where the thing is, not what it is (before a noun, "a wall mounted shelf" stays a name)."""
     out: list[_Tok] = []
     for tok in tokens:
-        host = out[-1] if out else None
-        if (
-            host is not None
-            and len(out) > 1
-            and tok.word in _HOST_PARTICIPLES
-            and host.word in _HOSTS
-            and out[-2].word in _COPULAS
-        ):
+        if len(out) > 1 and tok.word in _HOST_PARTICIPLES and out[-1].word in _HOSTS and out[-2].word in _COPULAS:
+            host = out[-1]
             the = replace(host, word="the", text="the", tag="DT", lemma="the", joined=False)
             on = replace(host, word="on", text="on", tag="IN", lemma="on", joined=False)
             out[-1:] = [replace(tok, joined=False), on, the, replace(host, joined=False)]
@@ -536,8 +530,7 @@ class _Reader:
             if mention is None and kind is not None and (self._relation_ahead(at) or self._place_ahead(at)):
                 mention, self.i = _Mention(kind), at  # "facing the wall with bags on it, it's on the upper left": a bag
             elif mention is None and start == 0 and self._at_word(start, *lx.PRONOUNS):
-                while self._at_word(at, *lx.GLUE, *lx.INTENSIFIERS) and not self._relation_ahead(at):
-                    at += 1  # "it is hung on the wall"
+                at = self._past_glue(at)  # "it is hung on the wall"
                 if self._relation_ahead(at):
                     # "It is on the desk. It is a black lamp.": a thing not named yet, which "it is a X" names
                     mention, self.i = _Mention(QueryNode("object")), at
@@ -562,8 +555,7 @@ class _Reader:
             inverted = self._inverted()  # "To the left of the dresser is a tree."
             if not inverted:
                 self._skip_fillers()  # "it is" and "it should be" are openings too
-                while self._at_word(self.i, *lx.GLUE, *lx.INTENSIFIERS, *_ADVERBS) and not self._relation_ahead(self.i):
-                    self.i += 1  # "Placed next to the monitor."
+                self.i = self._past_glue(self.i, *_ADVERBS)  # "Placed next to the monitor."
                 if (
                     self._tag_at(self.i) in {"VBN", "VBD", "VBG"}
                     and self._spatial_at(self.i) is None
@@ -1017,17 +1009,26 @@ class _Reader:
                 self.kinds.append(things.node)  # "facing the wall with bags on it, it's the upper left one"
         return mention.node
 
-    def _group(self) -> None:
-        """ "Among the chairs, the one ...", "of all the pillows, the smallest one": the kind "one" stands for."""
+    def _group_clause(self) -> tuple[_Mention, list[tuple[str, QueryNode]]] | None:
+        """ "Among the chairs on the left", "of the two tables under the window": the group named and
+        what is said of it, up to the comma (cursor moved past them); None with the cursor unmoved."""
         end = lx.match_pattern(_GROUP, self.words, self.i)
         if end is None:
-            return
+            return None
         save, self.i = self.i, end
         mention = self._noun_phrase()
         relations = self._relations_to_comma() if mention is not None else None
-        if mention is None or relations is None:  # "of the two tables under the window, the one ..."
+        if mention is None or relations is None:
             self.i = save
+            return None
+        return mention, relations
+
+    def _group(self) -> None:
+        """ "Among the chairs, the one ...", "of all the pillows, the smallest one": the kind "one" stands for."""
+        group = self._group_clause()
+        if group is None:  # "of the two tables under the window, the one ..."
             return
+        mention, relations = group
         self.kind = mention.node
         self._after_noun_phrase(mention)  # "of the three lowest pillows": lowest holds for the one picked
         self.group_relations = relations
@@ -1037,19 +1038,13 @@ class _Reader:
     def _group_of_target(self) -> None:
         """ "(The black office chair.) Of the several chairs in the room, it is the one ...": in a later
         sentence a group of the target's kind is one the target is in; what is said of it holds for the target."""
-        end = lx.match_pattern(_GROUP, self.words, self.i)
-        if end is None:
+        save = self.i
+        group = self._group_clause()
+        if group is None:
             return
-        save, self.i = self.i, end
-        mention = self._noun_phrase()
-        relations = self._relations_to_comma() if mention is not None else None
-        if (
-            mention is None
-            or relations is None
-            or not self._at_word(self.i, ",")
-            or not self._names_target(mention.node, merge=True)  # not "of the two tables, the chair at ..."
-        ):
-            self.i = save
+        mention, relations = group
+        if not self._at_word(self.i, ",") or not self._names_target(mention.node, merge=True):
+            self.i = save  # not "of the two tables, the chair at ..."
             return
         self.i += 1
         for phrase, anchor in relations:
@@ -1333,9 +1328,7 @@ class _Reader:
         """ "not": the relation after it is negated ("not sitting at a desk", "not the one closest to the
         door", "not the pillows on the bed"); a bare entity after it denies the last relation read ("on
         the floor, not the window sill")."""
-        self.i += 1
-        while self._at_word(self.i, *lx.GLUE, *lx.INTENSIFIERS, *_ADVERBS) and not self._relation_ahead(self.i):
-            self.i += 1
+        self.i = self._past_glue(self.i + 1, *_ADVERBS)
         if self._at_word(self.i, "any", "either", "all", "each") and self._at_word(self.i + 1, "of"):
             self.i += 2  # "not any of the ones on the shelf": not the ones on the shelf
         save = self.i
@@ -1629,10 +1622,8 @@ class _Reader:
         self.i = there or self.i  # "and there is a laptop above it": a thing brought in, placed by the target
         mention = self._noun_phrase() if self._at_word(self.i, "a", "an", "the", "no", "some") else None
         denied = mention is not None and mention.denied and self._relation_ahead(self.i)  # "and no chairs to its right"
-        k = self.i
-        while self._at_word(k, *lx.GLUE, *lx.INTENSIFIERS) and not self._relation_ahead(k):
-            k += 1  # "there is a laptop (sitting) directly above it"
-        brought = bool(there) and mention is not None and self._relation_ahead(k)
+        # "there is a laptop (sitting) directly above it"
+        brought = bool(there) and mention is not None and self._relation_ahead(self._past_glue(self.i))
         if (
             mention is None
             or mention.node.name == "one"
@@ -2672,6 +2663,12 @@ class _Reader:
             return part
         return i
 
+    def _past_glue(self, i: int, *more: str) -> int:
+        """Where the glue words ("is", "placed", "directly") and ``more`` from ``i`` end, or a relation starts."""
+        while self._at_word(i, *lx.GLUE, *lx.INTENSIFIERS, *more) and not self._relation_ahead(i):
+            i += 1
+        return i
+
     def _relation_ahead(self, i: int) -> bool:
         """Whether a relation starts at ``i`` (which ends a name)."""
         if i >= len(self.toks):
@@ -2898,7 +2895,6 @@ _TURN_VERBS = lx.FACE_VERBS | {"turned", "pointing", "pointed", "angled", "tilte
 _RUN_ON_STOP_WORDS = frozenset({"that", "which", "who", "is", "are", "was", "were", "be", "has", "have", "with", "of"})
 
 
-#: Words after which an adjective says what the entity is like ("it is brown").
 def _names_a_part(phrase: str) -> bool:
     """Whether a relation places a thing at a part of its anchor ("at the head of", "on the left side of")."""
     words = phrase.split()
@@ -2908,7 +2904,7 @@ def _names_a_part(phrase: str) -> bool:
 #: Where a viewer turns ("and turn left").
 _TURNS = frozenset({"left", "right", "around"})
 #: The relation a side superlative holds to an anchor after "of" ("furthest to the left of the door").
-_SIDE_OF = {"leftmost": "left of", "rightmost": "right of"}
+_SIDE_OF = {lx.UNARY_DIRECTIONS[side]: lx.ITS_DIRECTIONS[side] for side in ("left", "right")}
 #: Words of scene names that name nothing themselves ("boxes of paper", "table and chairs").
 _FUNCTION_WORDS = frozenset({"of", "and", "or", "the", "a", "an", "on", "in", "with", "for", "to", "by", "at"})
 #: Words after "all the way" that say where ("all the way to the left", "all the way in the back").
@@ -2916,6 +2912,7 @@ _HOW_FAR = frozenset({"to", "on", "at", "in", "over", "up", "down", "back", "acr
 #: Surfaces a thing is fixed to, said before the participle ("wall mounted", "ceiling-hung").
 _HOSTS = frozenset({"wall", "ceiling", "floor", "door", "counter", "desk", "table"})
 _HOST_PARTICIPLES = frozenset({"mounted", "hung", "hanging", "attached", "fixed", "bolted", "screwed"})
+#: Words after which an adjective says what the entity is like ("it is brown").
 _COPULAS = frozenset({"is", "are", "was", "were", "'s", "be", "am", "looks", "look", "seems", "appears", "remains"})
 _ALONE = (
     lx.compile_pattern("all? alone|isolated|solitary"),
