@@ -391,6 +391,8 @@ class _Reader:
     def read(self) -> ParsedQuery:
         while self.i < len(self.toks):
             self._sentence()
+        if self.target is _UNNAMED and not self.edges and not self.grown:
+            self.target = None  # "it is on": nothing said of the thing not named, so nothing to find
         if self.target is None:
             self._fall_back()
         self._pointed_target()
@@ -533,7 +535,7 @@ class _Reader:
                 at = self._past_glue(at)  # "it is hung on the wall"
                 if self._relation_ahead(at):
                     # "It is on the desk. It is a black lamp.": a thing not named yet, which "it is a X" names
-                    mention, self.i = _Mention(QueryNode("object")), at
+                    mention, self.i = _Mention(_UNNAMED), at
             if mention is not None:
                 self.target = mention.node
                 self._after_noun_phrase(mention)
@@ -2901,6 +2903,8 @@ def _names_a_part(phrase: str) -> bool:
     return words[-1:] == ["of"] and bool(set(words) & _PLACES_ON_AN_ENTITY | set(words) & lx.PART_WORDS)
 
 
+#: The target of a description that opens "it is <relation>" before it names the thing ("it is on the desk").
+_UNNAMED = QueryNode("object")
 #: Where a viewer turns ("and turn left").
 _TURNS = frozenset({"left", "right", "around"})
 #: The relation a side superlative holds to an anchor after "of" ("furthest to the left of the door").

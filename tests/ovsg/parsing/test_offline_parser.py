@@ -213,6 +213,8 @@ def test_create_parser_by_name() -> None:
         ("???", "has no words"),
         ("asdf qwer", "no word of it .* is English"),
         ("the one on the left", "could not find what to look for"),
+        ("it is on", "could not find what to look for"),  # a thing not named, with nothing said of it
+        ("it is hung on.", "could not find what to look for"),
         ("nothing", "says what is not there"),
         ("there is no lamp by the door", "says what is not there"),
     ],
