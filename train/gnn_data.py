@@ -43,7 +43,7 @@ class GNNDataConfig:
     queries_per_building: int = 20
     seed: int = 1000
     parser: str = "offline"
-    spatial_scorer: str = "srp"
+    spatial_scorer: str = "srp-rules"
     #: None: $OVSG_DATA_ROOT or ../shared/data
     data_root: str | None = None
     #: Emulated query kinds trained on (``ovsg.benchmarks.emulated.QUERY_KINDS``); the paper's two by
@@ -231,7 +231,7 @@ class GNNDataModule(L.LightningDataModule):
         queries_per_building: int = 20,
         data_seed: int = 1000,
         parser: str = "offline",
-        spatial_scorer: str = "srp",
+        spatial_scorer: str = "srp-rules",
         data_root: str | None = None,
         kinds: tuple[str, ...] | list[str] = ("object-only", "whole"),
         cache_dir: str | None = None,

@@ -52,9 +52,11 @@ class GroundingConfig:
     #: Graph scorer, a name in ``ovsg.scorers.SCORERS``: likelihood (OVSG-L), jaccard (OVSG-J),
     #: simpson (OVSG-S), semantic (no context), gnn (learned).
     method: str = "likelihood"
-    #: Spatial scorer for spatial relations: "srp" (the trained SRP, checkpoints/srp/srp_base) or
-    #: "rules" (the geometric baseline); the SRP is the default since it matched the rules on Sr3D.
-    spatial_scorer: str = "srp"
+    #: Spatial scorer for spatial relations: "srp" (the trained SRP, checkpoints/srp/srp_base_v2),
+    #: "rules" (the geometric baseline) or "srp-rules" (the mean of their log-likelihoods). The blend
+    #: is the default: at commit 65722af the development sets read srp-rules / srp / rules as Nr3D
+    #: 71.46 / 71.35 / 70.05 and ScanRefer 69.0 / 67.4 / 68.1, and Sr3D 98.83 / 98.82.
+    spatial_scorer: str = "srp-rules"
     #: Frame for left/right/front/behind when the query names no viewpoint: "anchor" (the anchor's
     #: own facing frame where it is known, else world axes), "room" (the anchor's facing frame where
     #: known, else a speaker amid the room's objects looking at the anchor) or "world" (world axes

@@ -58,6 +58,7 @@ class SpatialScorer(ABC):
 
 SPATIAL_SCORERS: Registry[type[SpatialScorer]] = Registry("spatial scorer")
 SPATIAL_SCORERS.add_lazy("srp", "ovsg.spatial.srp_scorer")  # the trained SRP; torch loads only when it is built
+SPATIAL_SCORERS.add_lazy("srp-rules", "ovsg.spatial.srp_scorer")  # the SRP and the rules together
 
 
 def pragmatic_log_prior(
@@ -141,7 +142,16 @@ class GeometricRuleScorer(SpatialScorer):
         return np.exp(self.log_score(phrase, subject, anchor))
 
     def log_score(self, phrase: str, subject: np.ndarray, anchor: np.ndarray) -> np.ndarray:
+        prior = pragmatic_log_prior(phrase, subject, anchor, self.lateral_temperature, self.proximity_scale)
+        return self.truth_log_score(phrase, subject, anchor) + prior
+
+    def truth_log_score(self, phrase: str, subject: np.ndarray, anchor: np.ndarray) -> np.ndarray:
+        """Log-likelihood that the phrase holds, without the pragmatic prior: the soft margins alone.
+
+        Shapes:
+            subject: (M, 6), anchor: (M, 6) -> (M,) <= 0
+        """
         log_p = np.zeros(len(subject))
         for rel in base_relations_of(phrase):
             log_p += log_expit(margin(rel, subject, anchor, self.furniture) / self.temperature)
-        return log_p + pragmatic_log_prior(phrase, subject, anchor, self.lateral_temperature, self.proximity_scale)
+        return log_p

@@ -210,6 +210,56 @@ class SRPScorer(SpatialScorer):
             self._text_cache[key] = row[None, :]
 
 
+@SPATIAL_SCORERS.register("srp-rules")
+class SRPRuleScorer(SRPScorer):
+    """The SRP and the geometric rules together: the mean of their log-likelihoods (a geometric mean).
+
+    The two are wrong in different places: the SRP reads free wording ("suspended over") but is
+    over-sure near the edges of its training labels; the rules read only keyword relations but
+    degrade smoothly with the margin. Where the rules can read the phrase, each counts half; where
+    they cannot, the SRP decides alone. Like the SRP it leaves the pragmatic prior to the engine, and
+    a comparative phrase's blend is floored at ``LOG_FLOOR``. On the development sets (commit 65722af,
+    offline parser, OVSG-L) the blend reads Nr3D 71.46 and ScanRefer 69.0, against 71.35 / 67.4 for the
+    SRP alone and 70.05 / 68.1 for the rules alone; weights 0.3 and 0.7 on the rules gave 71.46 / 68.3
+    and 71.35 / 68.8.
+    """
+
+    name = "srp-rules"
+
+    def __init__(
+        self,
+        checkpoint: str | Path = DEFAULT_CHECKPOINT,
+        rules_weight: float = 0.5,
+        furniture: bool = True,
+        encoder_options: dict[str, str] | None = None,
+        threads: int | None = 1,
+    ) -> None:
+        from ovsg.spatial.scorer import GeometricRuleScorer
+
+        if not 0.0 <= rules_weight <= 1.0:
+            raise ValueError(f"rules_weight must lie in [0, 1], got {rules_weight}")
+        super().__init__(checkpoint, encoder_options, threads)
+        self.rules = GeometricRuleScorer(furniture=furniture)
+        self.rules_weight = rules_weight
+
+    @classmethod
+    def create(cls, furniture: bool = True) -> SRPRuleScorer:
+        return cls(DEFAULT_CHECKPOINT if furniture else CLASSIC_CHECKPOINT, furniture=furniture)
+
+    def score(self, phrase: str, subject: np.ndarray, anchor: np.ndarray) -> np.ndarray:
+        return np.exp(self.log_score(phrase, subject, anchor))
+
+    def log_score(self, phrase: str, subject: np.ndarray, anchor: np.ndarray) -> np.ndarray:
+        srp = np.log(np.maximum(super().score(phrase, subject, anchor), np.finfo(np.float64).tiny))
+        try:
+            rules = self.rules.truth_log_score(phrase, subject, anchor)
+        except UnknownPhraseError:
+            rules = srp
+        if is_comparative(phrase):  # each one's clearly false pairs tied, as the SRP's alone
+            srp, rules = np.maximum(srp, LOG_FLOOR), np.maximum(rules, LOG_FLOOR)
+        return (1.0 - self.rules_weight) * srp + self.rules_weight * rules
+
+
 def check_card(card: dict[str, Any], encoder: TextEncoder, where: str | Path) -> None:
     """Refuse a checkpoint whose encoder id, feature dimension or phrase table differ from this setup."""
     from ovsg.models import verify_card

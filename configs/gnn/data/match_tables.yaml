@@ -7,8 +7,8 @@ queries_per_building: 20
 data_seed: 1000
 # query parser (as the benchmark: offline) or oracle (the generated graph)
 parser: offline
-# spatial scorer whose edge distances the tables hold (the engine's default: srp)
-spatial_scorer: srp
+# spatial scorer whose edge distances the tables hold (the engine's default: srp-rules)
+spatial_scorer: srp-rules
 # folder holding scannet/; null = $OVSG_DATA_ROOT or ../shared/data
 data_root: null
 # emulated query kinds trained on (ovsg.benchmarks.emulated.QUERY_KINDS: object-only, whole, chain, negation, size)

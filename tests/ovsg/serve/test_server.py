@@ -34,14 +34,28 @@ CLIENTS, TOTAL = 16, 400
 #: Scores may differ in the 7th decimal between processes: MiniLM's vector for a string moves by ~1e-8
 #: with the strings it was batched with, and so with what a process encoded before. All else is exact.
 SCORE_TOLERANCE = 1e-6
+#: The explanation's distances and likelihoods are rounded to 4 decimals, so such a 1e-8 move can still
+#: change their last digit.
+ROUNDED_TOLERANCE = 1e-4 + 1e-9
+
+
+def _close(a: object, b: object) -> bool:
+    """Equal structures whose numbers agree within ``ROUNDED_TOLERANCE``."""
+    if isinstance(a, dict) and isinstance(b, dict):
+        return a.keys() == b.keys() and all(_close(a[k], b[k]) for k in a)
+    if isinstance(a, list) and isinstance(b, list):
+        return len(a) == len(b) and all(_close(x, y) for x, y in zip(a, b))
+    if isinstance(a, float) and isinstance(b, float):
+        return abs(a - b) <= ROUNDED_TOLERANCE
+    return a == b
 
 
 def same_answer(a: dict, b: dict) -> bool:
-    """Equal documents, scores within ``SCORE_TOLERANCE``."""
+    """Equal documents, scores within ``SCORE_TOLERANCE``, rounded explanation figures within one last digit."""
     scores_a, scores_b = ([r["score"] for r in doc["results"]] for doc in (a, b))
     unscored_a, unscored_b = ([{**r, "score": 0} for r in doc["results"]] for doc in (a, b))
     close = len(scores_a) == len(scores_b) and all(abs(x - y) <= SCORE_TOLERANCE for x, y in zip(scores_a, scores_b))
-    return close and {**a, "results": unscored_a} == {**b, "results": unscored_b}
+    return close and _close({**a, "results": unscored_a}, {**b, "results": unscored_b})
 
 
 def _body(sources: list[str], scene: int, query: str, options: dict) -> dict:
