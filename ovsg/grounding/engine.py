@@ -331,7 +331,8 @@ class Grounder:
         name against it (``instance_features``). With ``scene_names`` a label of the name's own kind
         is distance 0 (the kind of the name with its unscored words, else of the name alone: "the clean
         standard toilet" is a toilet) and the recorded distance is the name read against the scene's labels
-        (``SceneNames.relative``); without it the two are the same. Each distinct label is compared
+        (``SceneNames.relative``), each label read also as its ScanNet category group ("a bin": a trash can,
+        ``SceneNames.label_distances``); without it the two are the same. Each distinct label is compared
         once and gathered per node. A name that says no kind ("the object", "the thing"; with
         ``scene_names``) is as near every object but walls, floors and ceilings: ScanNet's label
         "object" is no better a fit.
@@ -353,7 +354,12 @@ class Grounder:
         dist, same = np.empty(len(nodes)), np.zeros(len(nodes), dtype=bool)
         for text, rows in ((kept, reads_kept), (node.described, ~reads_kept)):
             if rows.any():
-                dist[rows] = (1.0 - labels.features @ encoder.encode_one(text))[labels.of_node[rows]]
+                query = encoder.encode_one(text)
+                if self.config.uses("scene_names"):
+                    per_label = self.names.label_distances(node.type, query)
+                else:
+                    per_label = 1.0 - labels.features @ query
+                dist[rows] = per_label[labels.of_node[rows]]
                 same[rows] = self.names.same_kind(text, node.type)[rows]
         if reading and not same.any():  # "the clean standard toilet" is still a toilet
             same = self.names.same_kind(node.name, node.type)

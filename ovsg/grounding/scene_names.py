@@ -12,6 +12,11 @@ Before that, names of one kind are merged: ScanNet's variants ("kitchen cabinets
 "armchair") and plural endings ("doors" / "door"). A label of the query name's own kind is an
 exact match (distance 0), unless the scene carries the name itself as a label: then that label is
 meant (ScanNet labels "kitchen cabinets" apart from "kitchen cabinet", and Sr3D names them apart).
+
+A label also answers to the name of its ScanNet category group (NYU class: "trash can" and
+"recycling bin" are a "garbage bin", "tv" a "television", "computer tower" a "computer"),
+``GROUP_PENALTY`` farther than the group name itself: "a white bin" (0.67 from "trash can" in
+MiniLM, 0.31 from "garbage bin") is the trash can, not the toilet (0.62) or the bucket (0.51).
 """
 
 from __future__ import annotations
@@ -25,10 +30,18 @@ from ovsg.word_tables import WordTables
 _TABLES = WordTables.packaged("scannet_label_synonyms")
 #: ScanNet raw category -> the category it stands for, where they differ.
 CANONICAL: dict[str, str] = _TABLES.take("canonical", dict[str, str])
+#: ScanNet raw category -> the NYU class of its category group, where they differ.
+GROUPS: dict[str, str] = _TABLES.take("groups", dict[str, str])
 _TABLES.close()
 
 #: Softmax temperature over the scene's labels, in units of name distance (1 - cosine).
 NAME_TEMPERATURE = 0.1
+#: How much farther a label is from a name through its group's name than that name is from the group.
+#: Above ``GroundingConfig.candidate_margin`` (0.15), so a group never joins the candidates of a
+#: label the name names exactly ("chair" keeps to the chairs; office chairs are a "chair" too). On
+#: the development sets (commit 3d3f21c) 0.25 moved Nr3D 1 up, 1 down and ScanRefer 2 up, none down;
+#: 0.15 moved Nr3D 5 up, 3 down, ScanRefer 3 up, 5 down.
+GROUP_PENALTY = 0.25
 
 
 def kind_key(text: str) -> str:
@@ -54,6 +67,34 @@ class SceneNames:
     def __init__(self, graph: SceneGraph) -> None:
         self._graph = graph
         self._labels: dict[str, tuple[np.ndarray, np.ndarray, np.ndarray]] = {}
+        self._groups: dict[str, tuple[np.ndarray, np.ndarray]] = {}
+
+    def label_distances(self, type_name: str, query: np.ndarray) -> np.ndarray:
+        """Each distinct label's name distance to a query name's feature: to the label, or to its
+        group's name plus ``GROUP_PENALTY``, whichever is nearer.
+
+        Shapes: query (D,) unit -> (L,) aligned with ``graph.labels(type_name)``.
+        """
+        labels = self._graph.labels(type_name)
+        dist = 1.0 - labels.features @ query
+        rows, features = self._group_features(type_name)
+        if len(rows):
+            dist[rows] = np.minimum(dist[rows], 1.0 - features @ query + GROUP_PENALTY)
+        return dist
+
+    def _group_features(self, type_name: str) -> tuple[np.ndarray, np.ndarray]:
+        """Which of the type's labels belong to a named group, and the text features of those groups' names.
+
+        Shapes: (G,) index into ``graph.labels(type_name)``, (G, D).
+        """
+        if type_name not in self._groups:
+            texts = self._graph.labels(type_name).texts
+            rows = [i for i, t in enumerate(texts) if " ".join(t.lower().split()) in GROUPS]
+            names = [GROUPS[" ".join(texts[i].lower().split())] for i in rows]
+            encoder = self._graph.encoders.for_node_type(type_name)
+            features = np.asarray(encoder.encode(names)) if names else np.zeros((0, encoder.dim))
+            self._groups[type_name] = (np.array(rows, dtype=np.int64), features)
+        return self._groups[type_name]
 
     def _labels_of(self, type_name: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """The type's distinct labels (lower case, single-spaced), their kind keys, and each node's label.

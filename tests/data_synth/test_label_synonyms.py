@@ -19,5 +19,11 @@ def test_packaged_table_is_the_built_one() -> None:
 
 def test_a_table_keeps_only_names_that_differ(tmp_path) -> None:
     tsv = tmp_path / "labels.tsv"
-    tsv.write_text("raw_category\tcategory\nDoors\tdoor\nchair\tchair\nwardrobe cabinet\twardrobe \n", encoding="utf-8")
-    assert build_table(tsv)["canonical"] == {"doors": "door", "wardrobe cabinet": "wardrobe"}
+    tsv.write_text(
+        "raw_category\tcategory\tnyuClass\nDoors\tdoor\tdoor\nchair\tchair\tchair\n"
+        "wardrobe cabinet\twardrobe \twardrobe\ntrash can\ttrash can\tgarbage bin\nobject\tobject\t\n",
+        encoding="utf-8",
+    )
+    table = build_table(tsv)
+    assert table["canonical"] == {"doors": "door", "wardrobe cabinet": "wardrobe"}
+    assert table["groups"] == {"doors": "door", "trash can": "garbage bin", "wardrobe cabinet": "wardrobe"}

@@ -8,7 +8,7 @@ import pytest
 from ovsg.graph.scene_graph import Node, SceneGraph
 from ovsg.grounding.config import GroundingConfig
 from ovsg.grounding.engine import Grounder
-from ovsg.grounding.scene_names import kind_key
+from ovsg.grounding.scene_names import GROUP_PENALTY, GROUPS, SceneNames, kind_key
 
 
 def box(x: float, y: float = 0.0, size: tuple[float, float, float] = (0.4, 0.4, 0.6)) -> np.ndarray:
@@ -107,3 +107,30 @@ def test_a_name_that_says_no_kind_is_found_by_what_is_said_of_it(encoders) -> No
     assert len({round(r.explanation["target"]["node_distance"], 6) for r in alone}) == 1
     ablated = Grounder(grounder.graph, GroundingConfig(ablate=("scene_names",))).ground("target @ object")[0]
     assert ablated.node.id == 1  # read as a label, "object" is that label
+
+
+def test_a_label_answers_to_its_category_groups_name(encoders) -> None:
+    """'the bin' is the trash can (a ScanNet "garbage bin"), not the toilet that MiniLM puts nearer to
+    "bin" than "trash can"; with names read on the absolute scale it is the toilet."""
+    nodes = [Node(1, "object", "toilet", box(0.0)), Node(2, "object", "trash can", box(4.0, size=(0.3, 0.3, 0.5)))]
+    graph = SceneGraph(nodes, [], encoders, name="bathroom")
+    assert Grounder(graph).ground("target @ bin")[0].node.id == 2
+    assert Grounder(graph, GroundingConfig(ablate=("scene_names",))).ground("target @ bin")[0].node.id == 1
+
+
+def test_a_group_name_is_farther_than_the_labels_own(encoders) -> None:
+    """Office chairs are a "chair" too, but only GROUP_PENALTY past the group's name: nearer labels keep
+    their own distance, and a group never reaches the exact match's candidates by itself."""
+    nodes = [Node(1, "object", "office chair", box(0.0)), Node(2, "object", "trash can", box(2.0))]
+    graph = SceneGraph(nodes, [], encoders, name="office")
+    names, labels = SceneNames(graph), graph.labels("object")
+    encoder = encoders.for_node_type("object")
+    for name in ("chair", "office chair", "garbage bin"):
+        query = encoder.encode_one(name)
+        plain, read = 1.0 - labels.features @ query, names.label_distances("object", query)
+        for text, own, got in zip(labels.texts, plain, read):
+            group = 1.0 - encoder.encode_one(GROUPS[text]) @ query + GROUP_PENALTY
+            assert got == pytest.approx(min(own, group), abs=1e-6)
+    assert names.label_distances("object", encoder.encode_one("garbage bin"))[labels.texts.index("trash can")] == (
+        pytest.approx(GROUP_PENALTY, abs=1e-6)
+    )
