@@ -237,5 +237,9 @@ COLOUR_WORDS = _word_set("colour_words")
 #: Shades that join the colour after them into one attribute ("light brown").
 COLOUR_SHADES = _word_set("colour_shades")
 MATERIAL_WORDS = _word_set("material_words")
-ATTRIBUTE_WORDS = COLOUR_WORDS | _word_set("size_shape_words") | MATERIAL_WORDS
+SIZE_SHAPE_WORDS = _word_set("size_shape_words")
+ATTRIBUTE_WORDS = COLOUR_WORDS | SIZE_SHAPE_WORDS | MATERIAL_WORDS
+#: Attribute words that never name a kind by themselves ("it is tall and narrow"), where a material
+#: may ("the glass").
+DESCRIBING_WORDS = COLOUR_WORDS | SIZE_SHAPE_WORDS
 _TABLES.close()

@@ -524,7 +524,10 @@ class _Reader:
                 return self._sentence_end()
             fronted = [*self.group_relations, *self._fronted_relations(), *self._place_with_kind()]
             self._past_part_of()
+            opening = self.i
             mention = self._bare_direction() or self._noun_phrase()
+            if mention is not None and _it_is_end(self.words, start) == opening and self._only_describes(mention):
+                mention, self.i = None, opening  # "it is white and square": what it is like, read below
             if mention is not None and mention.node.name in lx.GENERIC_NOUNS:
                 mention = self._named_after_copula() or mention  # "the object is a blue pillow"
             kind = self.kind or (self.kinds[-1] if self.kinds else None)
@@ -536,6 +539,8 @@ class _Reader:
                 if self._relation_ahead(at):
                     # "It is on the desk. It is a black lamp.": a thing not named yet, which "it is a X" names
                     mention, self.i = _Mention(_UNNAMED), at
+                elif at > 0 and self.words[at - 1] in _COPULAS and self._at_word(at, *lx.DESCRIBING_WORDS):
+                    mention, self.i = _Mention(_UNNAMED), at - 1  # "It is tall and thin.": what it is like
             if mention is not None:
                 self.target = mention.node
                 self._after_noun_phrase(mention)
@@ -771,7 +776,7 @@ class _Reader:
             return None
         self.i += 1
         mention = self._noun_phrase()
-        if mention is None or mention.node.name in lx.GENERIC_NOUNS:
+        if mention is None or mention.node.name in lx.GENERIC_NOUNS or self._only_describes(mention):
             self.i = save
             return None
         return mention
@@ -2055,8 +2060,10 @@ class _Reader:
                     member = self._noun_phrase()
                     assert member is not None  # a noun phrase is ahead
                     return replace(member, count=1)
-                if word == "one" and self._tag_at(i + 1) in _NOUN_TAGS and self._is_noun(i + 1):
-                    i += 1  # "on one wall": a wall
+                if word == "one" and (
+                    (self._tag_at(i + 1) in _NOUN_TAGS and self._is_noun(i + 1)) or self._modifiers_to_noun(i + 1)
+                ):
+                    i += 1  # "on one wall", "one large gray cabinet": a wall, a cabinet
                     continue
                 if word in _DEGREE_WORDS and self._tag_at(i + 1) in {"JJ", "JJR", "VBN"}:
                     i += 1  # "the very large table"
@@ -2474,6 +2481,12 @@ class _Reader:
         if tok.tag == "JJ" and self._listed_modifier(i):
             return True  # "the big, brown, round table"
         return tok.tag == "JJ" and not any(self._noun_like(k) for k in name) and self._dictionary_noun(i)
+
+    def _only_describes(self, mention: _Mention) -> bool:
+        """Whether a name is only colour, size or shape words and no scene label: after a copula, "(it is)
+        tall and narrow" says what the thing is like, not what it is ("the white square" still names one)."""
+        words = mention.node.name.split()
+        return all(w in lx.DESCRIBING_WORDS for w in words) and mention.node.name not in self.vocab.objects
 
     def _modifiers_to_noun(self, i: int) -> bool:
         """Whether a noun is at ``i``, after at most two more modifiers ("big swirly pink art")."""

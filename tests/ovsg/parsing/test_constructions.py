@@ -1051,6 +1051,16 @@ def test_members_parts_and_placing_verbs(parser: OfflineParser, text: str, expec
             "the crate is by the sofa and there is a crate to the left of it",
             "target @ crate; crate -- by -- sofa; other crate -- left of -- crate",
         ),
+        # "one" before modifiers and a noun is a determiner
+        (
+            "this is one large gray crate by the sofa.",
+            "target @ crate (gray, large); crate (gray, large) -- by -- sofa",
+        ),
+        # after a copula, colour, size and shape words say what the thing is like, not what it is
+        ("this item is tall and narrow.", "target @ item (narrow, tall)"),
+        ("it is tall and thin. it is next to the sofa.", "target @ object (tall, thin); object -- next to -- sofa"),
+        ("it is white and square. it is a crate.", "target @ crate (square, white)"),
+        ("the white square on the wall", "target @ square (white); square -- on -- wall"),
     ],
 )
 def test_openings_and_presented_things(parser: OfflineParser, text: str, expected: str) -> None:
