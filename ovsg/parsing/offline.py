@@ -2215,6 +2215,15 @@ class _Reader:
             name.pop()  # "the mug zoro likes": an unknown last word before a verb is the one who likes
         self.i = name[-1] + 1
         if group and self._at_word(self.i, "of") and self._at_word(self.i + 1, *lx.NUMBER_WORDS):
+            j = self.i + 1  # the last of "three and four"
+            while self._at_word(j + 1, "and", "or", "to") and self._at_word(j + 2, *lx.NUMBER_WORDS):
+                j += 2
+            if j > self.i + 1 and self._noun_at(j + 1, allow_one=False):  # "the bottom rows of three and four drawers"
+                save, self.i = self.i, j + 1
+                member = self._noun_phrase(role)
+                if member is not None:
+                    return replace(member, count=max(member.count, 2), superlative=superlative or member.superlative)
+                self.i = save
             if not self._noun_at(self.i + 2, allow_one=True):  # "in the stack of two": a group, of its kind
                 count, self.i = max(count, lx.NUMBER_WORDS[self.words[self.i + 1]]), self.i + 2
         last = self.toks[name[-1]]
@@ -2510,9 +2519,14 @@ class _Reader:
         return False
 
     def _glue_names_thing(self, i: int, name: list[int]) -> bool:
-        """Whether a word that usually glues a clause ("stand", "can", "set") is here a noun the scene
-        names: after an article or adjectives, before no verb or article, with no scene name read yet."""
-        if self.words[i] not in self.scene_words or self.words[i] not in _dictionary()[0]:
+        """Whether a word that usually glues a clause ("stand", "can", "set") is here a noun: one the scene
+        names, after an article or adjectives, or one tagged a noun after adjectives ("a dark brown rectangular stand");
+        before no verb or article, with no scene name read yet."""
+        if self.words[i] not in _dictionary()[0]:
+            return False
+        if self.words[i] not in self.scene_words and not (
+            name and self._tag_at(i - 1) == "JJ" and self._tag_at(i) in _NOUN_TAGS
+        ):
             return False
         if any(self.words[k] in self.scene_words for k in name):
             return False  # "the chair can be moved"

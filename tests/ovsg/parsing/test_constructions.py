@@ -1061,6 +1061,16 @@ def test_members_parts_and_placing_verbs(parser: OfflineParser, text: str, expec
         ("it is tall and thin. it is next to the sofa.", "target @ object (tall, thin); object -- next to -- sofa"),
         ("it is white and square. it is a crate.", "target @ crate (square, white)"),
         ("the white square on the wall", "target @ square (white); square -- on -- wall"),
+        # a word that usually glues a clause is a noun after adjectives
+        (
+            "a dark brown rectangular stand by the sofa.",
+            "target @ stand (dark brown, rectangular); stand (dark brown, rectangular) -- by -- sofa",
+        ),
+        # a group of counts joined by "and" stands for what it holds
+        (
+            "the bottom rows of three and four crates are against the wall.",
+            "target @ crate; crate -- lowest [superlative]; crate -- against -- wall",
+        ),
     ],
 )
 def test_openings_and_presented_things(parser: OfflineParser, text: str, expected: str) -> None:
