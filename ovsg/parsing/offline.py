@@ -557,6 +557,9 @@ class _Reader:
             viewed = self.viewpoint is None and self._viewer_clause_at(self.i) and self._viewpoint()
             if self._renamed_target():
                 return self._sentence_end()
+            if self._at_word(self.i, "not"):  # "The lamp nearest the window. Not the one between the beds."
+                self._denied(self.target)
+                return self._sentence_end()
             self._group_of_target()
             about_target = viewed or self._at_pronoun()
             inverted = self._inverted()  # "To the left of the dresser is a tree."
@@ -1340,12 +1343,15 @@ class _Reader:
             self.i += 2  # "not any of the ones on the shelf": not the ones on the shelf
         save = self.i
         mention = self._noun_phrase() if not self._relation_ahead(self.i) else None
+        after = self.i
+        if mention is not None and self._at_word(after, "that", "which"):
+            after = self._past_glue(after + 1 + self._at_word(after + 1, *_COPULAS))  # "the lamp that is between"
         if (
             mention is not None
-            and (self._relation_ahead(self.i) or self._place_ahead(self.i))
+            and (self._relation_ahead(after) or self._place_ahead(after))
             and (mention.node.name == attach.name or self._names_target(mention.node, merge=False))
         ):
-            mention = None  # "not the pillows on the bed": the target's own kind, then the relation
+            mention, self.i = None, after  # "not the pillows on the bed": the target's own kind, then the relation
         elif mention is None and self._at_word(self.i, "the", "a") and self._at_word(self.i + 1, "one"):
             self.i += 2
         elif mention is not None:

@@ -1066,6 +1066,19 @@ def test_members_parts_and_placing_verbs(parser: OfflineParser, text: str, expec
             "a dark brown rectangular stand by the sofa.",
             "target @ stand (dark brown, rectangular); stand (dark brown, rectangular) -- by -- sofa",
         ),
+        # a later sentence opening with "not" denies what it says of the target's kind
+        (
+            "The crate nearest the window. NOT the crate that is between the two sofas.",
+            "target @ crate; crate -- nearest to [superlative] -- window; crate -- !between -- sofa & sofa",
+        ),
+        (
+            "The crate by the sofa. Not the one on the shelf.",
+            "target @ crate; crate -- by -- sofa; crate -- !on -- shelf",
+        ),
+        (
+            "the crate by the sofa, not the crate that is next to the door",
+            "target @ crate; crate -- by -- sofa; crate -- !next to -- door",
+        ),
         # a group of counts joined by "and" stands for what it holds
         (
             "the bottom rows of three and four crates are against the wall.",
