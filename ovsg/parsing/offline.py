@@ -534,7 +534,7 @@ class _Reader:
             at = _it_is_end(self.words, self.i) or self.i  # "(it's) on the upper left"
             if mention is None and kind is not None and (self._relation_ahead(at) or self._place_ahead(at)):
                 mention, self.i = _Mention(kind), at  # "facing the wall with bags on it, it's on the upper left": a bag
-            elif mention is None and start == 0 and self._at_word(start, *lx.PRONOUNS):
+            elif mention is None and start == 0 and (self._at_word(start, *lx.PRONOUNS) or _it_is_end(self.words, 0)):
                 at = self._past_glue(at)  # "it is hung on the wall"
                 if self._relation_ahead(at):
                     # "It is on the desk. It is a black lamp.": a thing not named yet, which "it is a X" names

@@ -1060,6 +1060,10 @@ def test_members_parts_and_placing_verbs(parser: OfflineParser, text: str, expec
         ("this item is tall and narrow.", "target @ item (narrow, tall)"),
         ("it is tall and thin. it is next to the sofa.", "target @ object (tall, thin); object -- next to -- sofa"),
         ("it is white and square. it is a crate.", "target @ crate (square, white)"),
+        (
+            "this is rectangular and is in front of the sofa.",
+            "target @ object (rectangular); object (rectangular) -- in front of -- sofa",
+        ),
         ("the white square on the wall", "target @ square (white); square -- on -- wall"),
         # a word that usually glues a clause is a noun after adjectives
         (
