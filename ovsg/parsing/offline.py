@@ -2619,6 +2619,15 @@ class _Reader:
                 k += 2
             elif attributes and words[k] in _ATTRIBUTE_KIND_WORDS:
                 k += 1  # "a medium size monitor", "a brown coloured box": the word says what the last one was
+            elif (
+                words[k].endswith("ly")
+                and len(words[k]) > 4
+                and k + 1 < last
+                and words[k + 1] not in lx.COLOUR_WORDS  # "big swirly pink art": two
+                and (words[k + 1] in lx.ATTRIBUTE_WORDS or words[k + 1] in adjectives)
+            ):
+                attributes.append(f"{words[k]} {words[k + 1]}")  # "the brightly lit stall": one attribute
+                k += 2
             elif _hyphened_colours(words[k]):
                 attributes.extend(_hyphened_colours(words[k]))  # "a cream-colored door", "a blue-green mat"
                 k += 1

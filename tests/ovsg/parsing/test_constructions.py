@@ -324,9 +324,10 @@ def test_viewpoints_and_collectives(parser: OfflineParser, text: str, expected: 
             "target @ coffee table; coffee table -- farthest from [superlative] -- table",
         ),
         ("the man in red near the door", "target @ man {agent} (red); man {agent} (red) -- near -- door"),
-        # modifiers run on to their noun, adverbs in "-ly" among them
+        # modifiers run on to their noun, adverbs in "-ly" among them (one attribute with the word they
+        # modify, unless that is a colour)
         ("the bin under the big swirly pink poster", "target @ bin; bin -- under -- poster (big, pink, swirly)"),
-        ("the mug in the brightly lit cupboard", "target @ mug; mug -- in -- cupboard (brightly, lit)"),
+        ("the mug in the brightly lit cupboard", "target @ mug; mug -- in -- cupboard (brightly lit)"),
         ("the stool near the alone lamp", "target @ stool; stool -- near -- alone lamp"),  # before a noun: no "alone"
         # a number and a singular noun say how a thing is built; a plural says how many
         ("the 3 tier shelf by the sink", "target @ shelf; shelf -- by -- sink"),
