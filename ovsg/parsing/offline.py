@@ -582,12 +582,7 @@ class _Reader:
             elif not about_target:
                 save = self.i
                 mention = self._noun_phrase()
-                if (
-                    mention is not None
-                    and mention.owner is not None
-                    and mention.node.name.split()[0] in lx.PART_WORDS | lx.ENTITY_PARTS
-                    and self._names_target(QueryNode(mention.owner.name, self.target.type), merge=True)
-                ):
+                if mention is not None and self._part_of_target(mention):
                     self._modifiers(self.target)  # "the chair's back is against the wall": where its part is, it is
                     return self._sentence_end()
                 named = self._named_after_copula() if mention and mention.node.name in lx.GENERIC_NOUNS else None
@@ -630,6 +625,21 @@ class _Reader:
             return False
         self.i = i + 2
         return True
+
+    def _part_of_target(self, mention: _Mention) -> bool:
+        """Whether a mention names a part of the target: "the chair's back", or "the table top" where the
+        target is a table (what the part is like or where it is, the target is)."""
+        assert self.target is not None
+        words = mention.node.name.split()
+        if mention.owner is not None:
+            whole, part = mention.owner.name, words[0]
+        elif len(words) > 1:
+            whole, part = " ".join(words[:-1]), words[-1]
+        else:
+            return False
+        return part in lx.PART_WORDS | lx.ENTITY_PARTS and self._names_target(
+            QueryNode(whole, self.target.type), merge=True
+        )
 
     def _sentence_end(self) -> None:
         while self.i < len(self.toks) and self.words[self.i] not in _SENTENCE_END:

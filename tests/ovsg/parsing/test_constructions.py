@@ -1071,6 +1071,9 @@ def test_members_parts_and_placing_verbs(parser: OfflineParser, text: str, expec
             "a dark brown rectangular stand by the sofa.",
             "target @ stand (dark brown, rectangular); stand (dark brown, rectangular) -- by -- sofa",
         ),
+        # a part named with the target's name is the target's ("the crate top is white")
+        ("a long black crate. the crate top is white.", "target @ crate (black, long, white)"),
+        ("the lamp is on the crate. the crate top is white.", "target @ lamp; lamp -- on -- crate"),
         # a later sentence opening with "not" denies what it says of the target's kind
         (
             "The crate nearest the window. NOT the crate that is between the two sofas.",
