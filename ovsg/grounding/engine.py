@@ -45,7 +45,7 @@ from ovsg.spatial.keywords import UnknownPhraseError
 from ovsg.spatial.parts import part_distance, part_word, phrase_part
 from ovsg.spatial.rules import between_fraction
 from ovsg.spatial.scorer import SpatialScorer, is_comparative, pragmatic_log_prior
-from ovsg.spatial.superlatives import goodness, read_superlative
+from ovsg.spatial.superlatives import goodness, measured_part, read_superlative
 
 log = logging.getLogger(__name__)
 
@@ -573,7 +573,8 @@ class Grounder:
         other = pool[pos]
         keep = other != candidates[owner]
         owner, pos, other = owner[keep], pos[keep], other[keep]
-        good = goodness(sup, boxes[candidates[owner]], boxes[other])
+        part = measured_part(neighbour.edge.phrase)[1] if self.config.uses("entity_parts") else None
+        good = goodness(sup, boxes[candidates[owner]], boxes[other], part=part)
         counted = fitting[owner]
         wanted = _ranked_best(good[counted], pos[counted], len(pool), neighbour.edge.rank)
         edge_dist = np.abs(wanted[pos] - good) / sup.scale

@@ -54,6 +54,7 @@ from ovsg.parsing.spelling import scene_spelling, split_compound
 from ovsg.parsing.vocabulary import SceneVocabulary
 from ovsg.query.graph import QueryEdge, QueryGraph, QueryNode, Viewpoint
 from ovsg.quoting import clip, excerpt
+from ovsg.spatial.parts import PHRASE_PARTS
 
 log = logging.getLogger(__name__)
 
@@ -1418,13 +1419,14 @@ class _Reader:
                 return attach, None
             if self._at_word(end, "one") and self._at_word(end + 1, "to", "from"):
                 end += 2  # "the second closest one to the whiteboard"
-            self.i = self._part_of_anchor_end(end)  # "closest to the foot of the bed": to the bed
+            self.i = self._part_of_anchor_end(end)  # "closest to the foot of the bed": to the bed's foot
             side = self._part_side(end)
+            part = next((w for w in self.words[end : self.i] if w in PHRASE_PARTS), None) if side is None else None
             anchor = self._anchor(attach)
             if anchor is None:
                 self.unread.append(f"'{word}' compares distances, but nothing follows to measure from")
                 return attach, None
-            phrase = f"{word} {lx.ANCHORED_SUPERLATIVES[word]}"
+            phrase = f"{word} {lx.ANCHORED_SUPERLATIVES[word]}" + (f" the {part} of" if part else "")
             self._add(attach, phrase, anchor, "superlative", rank=rank)
             if side is not None:  # "closest to the left of the toilet": left of it, and the closest of those
                 self._add(attach, f"{side} of", anchor)

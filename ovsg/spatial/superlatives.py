@@ -16,6 +16,7 @@ import numpy as np
 
 from ovsg.graph.box import centers, largest_face, sizes
 from ovsg.spatial.keywords import UnknownPhraseError
+from ovsg.spatial.parts import PHRASE_PARTS, part_distance
 from ovsg.spatial.rules import proximity
 
 
@@ -54,10 +55,19 @@ for _words, _sup in [
         _WORDS[_w] = _sup
 
 
+def measured_part(phrase: str) -> tuple[str, str | None]:
+    """A superlative phrase without the part of its anchor it measures to, and that part's geometry
+    (``ovsg.spatial.parts``): "closest to the corner of" -> ("closest to", "corner"); else (phrase, None)."""
+    words = phrase.lower().split()
+    if len(words) >= 4 and words[-1] == "of" and words[-3] == "the" and words[-2] in PHRASE_PARTS:
+        return " ".join(words[:-3]), PHRASE_PARTS[words[-2]]
+    return phrase, None
+
+
 @lru_cache(maxsize=1024)
 def read_superlative(phrase: str) -> Superlative:
-    """The superlative a phrase names ("closest to", "the farthest from", "largest")."""
-    found = {_WORDS[w] for w in re.findall(r"[a-z]+", phrase.lower()) if w in _WORDS}
+    """The superlative a phrase names ("closest to", "the farthest from", "largest", "closest to the corner of")."""
+    found = {_WORDS[w] for w in re.findall(r"[a-z]+", measured_part(phrase)[0].lower()) if w in _WORDS}
     if len(found) != 1:
         problem = "names no superlative" if not found else "names several superlatives"
         raise UnknownPhraseError(f"the superlative {phrase!r} {problem}; known words: {', '.join(sorted(_WORDS))}")
@@ -65,12 +75,18 @@ def read_superlative(phrase: str) -> Superlative:
 
 
 def goodness(
-    sup: Superlative, subject: np.ndarray, anchor: np.ndarray | None = None, look: np.ndarray | None = None
+    sup: Superlative,
+    subject: np.ndarray,
+    anchor: np.ndarray | None = None,
+    look: np.ndarray | None = None,
+    part: str | None = None,
 ) -> np.ndarray:
     """How well each subject satisfies the superlative (larger is better).
 
     ``look`` (a viewer's look direction) puts leftmost/rightmost/frontmost/backmost in the
     viewer's frame: x to their right, y away from them; without it they are world x and y.
+    ``part`` measures an anchored superlative to that part of the anchor's footprint
+    (``measured_part``: "closest to the corner of the room") instead of to the anchor.
 
     Shapes:
         subject: (M, 6), anchor: (M, 6) for anchored superlatives, look: (2,) unit -> (M,)
@@ -78,7 +94,7 @@ def goodness(
     if sup.anchored:
         if anchor is None:
             raise ValueError("this superlative compares distances to an anchor, but none was given")
-        value = proximity(subject, anchor)
+        value = part_distance(part, subject, anchor) if part else proximity(subject, anchor)
     elif sup.measure == "log_size":
         value = np.log(largest_face(subject)) / 2.0  # in log metres, as the other measures
     elif sup.measure == "height":

@@ -392,7 +392,14 @@ def test_viewpoints_and_collectives(parser: OfflineParser, text: str, expected: 
             "target @ crate; shelf -- second closest to [superlative] -- window; crate -- at -- shelf",
         ),
         # a part of the anchor of a superlative: measured to the whole
-        ("the stool closest to the foot of the bed", "target @ stool; stool -- closest to [superlative] -- bed"),
+        (
+            "the stool closest to the foot of the bed",
+            "target @ stool; stool -- closest to the foot of [superlative] -- bed",
+        ),
+        (
+            "the stool closest to the corner of the room",
+            "target @ stool; stool -- closest to the corner of [superlative] -- room {region}",
+        ),
         ("the two bar stools", "target @ bar stool"),
         # a compound adjective written without its hyphen
         (

@@ -90,6 +90,11 @@ def study(encoders):
         ("target @ chair; chair -- at the head of -- desk", 3),
         ("target @ chair; chair -- in the corner of -- study {region}", 1),
         ("target @ chair; chair -- in the middle of -- study {region}", 2),
+        # a superlative measured to a part of its anchor: to the room's nearest corner, not to the room
+        ("target @ chair; chair -- closest to the corner of [superlative] -- study {region}", 1),
+        ("target @ chair; chair -- closest to the middle of [superlative] -- study {region}", 2),
+        ("target @ chair; chair -- farthest from the middle of [superlative] -- study {region}", 1),
+        ("target @ chair; chair -- closest to the end of [superlative] -- desk", 3),
     ],
 )
 def test_relations_to_parts_ground(study, query, chair):
@@ -103,3 +108,10 @@ def test_a_part_pairs_with_its_whole_unless_ablated(study):
     ablated = Grounder(study, GroundingConfig(spatial_scorer="rules", ablate=("entity_parts",))).match_table(query)
     assert set(with_parts.edges[0].scene_node) == set(region)  # the room whose corner it is
     assert not set(ablated.edges[0].scene_node) & set(region)  # objects that look most like a "corner"
+
+
+def test_a_superlative_to_a_part_measures_to_the_whole_when_parts_are_ablated(study):
+    grounder = Grounder(study, GroundingConfig(spatial_scorer="rules", ablate=("entity_parts",)))
+    to_part = grounder.ground("target @ chair; chair -- closest to the corner of [superlative] -- study {region}")
+    to_whole = grounder.ground("target @ chair; chair -- closest to [superlative] -- study {region}")
+    assert [(r.node.id, r.score) for r in to_part] == [(r.node.id, r.score) for r in to_whole]
