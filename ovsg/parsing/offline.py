@@ -667,12 +667,16 @@ class _Reader:
         no kind: "The object is on the rod. It is a towel." is a towel on the rod.
         """
         assert self.target is not None
-        generic = self.target.name in lx.GENERIC_NOUNS
+        # a first name that is no kind of thing in this room ("the object is an amalgamation of cabinets")
+        unknown = bool(self.object_words) and self.target.name.split()[-1] not in self.object_words
+        generic = self.target.name in lx.GENERIC_NOUNS or unknown
         i = self.i
         if self._at_word(i, "its"):
             i += 1
         elif self._at_word(i, "it", "this", "that") and self._at_word(i + 1, "is", "'s", "was"):
             i += 2
+        elif unknown and self._at_word(i, "it") and (seems := lx.match_pattern(_SEEMS_TO_BE, self.words, i + 1)):
+            i = seems  # "it also appears to be a desk"
         else:
             return False
         if not (self._at_word(i, "the") or (generic and self._at_word(i, "a", "an"))):
@@ -2903,6 +2907,8 @@ _LOOKED_FOR = (
     lx.compile_pattern("that|which? you|we are|'re looking|searching for|to? find?"),
     lx.compile_pattern("that|which? you|we want|need|should|must to? pick|choose|select|find|get?"),
 )
+#: "(also) appears / seems to be": what a thing that named no kind turns out to be.
+_SEEMS_TO_BE = lx.compile_pattern("also? appears|seems to be")
 #: A viewer whose back is to an entity: "if your back is against", "with one's back to".
 _BACK_TO = lx.compile_pattern(
     "if|when|while|with|as? your|one|my|our 's? back|backs is|are? to|against|toward|towards|facing"

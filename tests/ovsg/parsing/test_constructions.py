@@ -481,6 +481,12 @@ ROOM = SceneVocabulary(
         # the target named again by the first word of its name, when the scene has no such thing
         ("the waste bin. the waste is by the sink.", "target @ waste bin; waste bin -- by -- sink"),
         ("the lamp stand. the lamp is on it.", "target @ lamp stand; lamp -- on -- lamp stand"),
+        # a first name that is no kind of thing in the room is renamed by what it turns out to be
+        (
+            "the object is a jumble by the sink. it also appears to be a desk.",
+            "target @ desk; desk -- by -- sink",
+        ),
+        ("the armchair is by the sink. it also appears to be a desk.", "target @ armchair; armchair -- by -- sink"),
     ],
 )
 def test_names_read_against_the_scene(text: str, expected: str) -> None:
