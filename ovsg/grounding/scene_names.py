@@ -88,9 +88,9 @@ class SceneNames:
         Shapes: (G,) index into ``graph.labels(type_name)``, (G, D).
         """
         if type_name not in self._groups:
-            texts = self._graph.labels(type_name).texts
-            rows = [i for i, t in enumerate(texts) if " ".join(t.lower().split()) in GROUPS]
-            names = [GROUPS[" ".join(texts[i].lower().split())] for i in rows]
+            texts = [" ".join(t.lower().split()) for t in self._graph.labels(type_name).texts]
+            rows = [i for i, t in enumerate(texts) if t in GROUPS]
+            names = [GROUPS[texts[i]] for i in rows]
             encoder = self._graph.encoders.for_node_type(type_name)
             features = np.asarray(encoder.encode(names)) if names else np.zeros((0, encoder.dim))
             self._groups[type_name] = (np.array(rows, dtype=np.int64), features)

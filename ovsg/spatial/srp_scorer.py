@@ -211,17 +211,17 @@ class SRPScorer(SpatialScorer):
 
 
 @SPATIAL_SCORERS.register("srp-rules")
-class SRPRuleScorer(SRPScorer):
+class SRPRuleScorer(SpatialScorer):
     """The SRP and the geometric rules together: the mean of their log-likelihoods (a geometric mean).
 
     The two are wrong in different places: the SRP reads free wording ("suspended over") but is
     over-sure near the edges of its training labels; the rules read only keyword relations but
     degrade smoothly with the margin. Where the rules can read the phrase, each counts half; where
     they cannot, the SRP decides alone. Like the SRP it leaves the pragmatic prior to the engine, and
-    a comparative phrase's blend is floored at ``LOG_FLOOR``. On the development sets (commit 65722af,
-    offline parser, OVSG-L) the blend reads Nr3D 71.46 and ScanRefer 69.0, against 71.35 / 67.4 for the
-    SRP alone and 70.05 / 68.1 for the rules alone; weights 0.3 and 0.7 on the rules gave 71.46 / 68.3
-    and 71.35 / 68.8.
+    for a comparative phrase each half is floored at ``LOG_FLOOR``. On the development sets (commit
+    65722af, offline parser, OVSG-L) the blend reads Nr3D 71.46 and ScanRefer 69.0, against 71.35 / 67.4
+    for the SRP alone and 70.05 / 68.1 for the rules alone; weights 0.3 and 0.7 on the rules gave
+    71.46 / 68.3 and 71.35 / 68.8.
     """
 
     name = "srp-rules"
@@ -238,7 +238,7 @@ class SRPRuleScorer(SRPScorer):
 
         if not 0.0 <= rules_weight <= 1.0:
             raise ValueError(f"rules_weight must lie in [0, 1], got {rules_weight}")
-        super().__init__(checkpoint, encoder_options, threads)
+        self.srp = SRPScorer(checkpoint, encoder_options, threads)
         self.rules = GeometricRuleScorer(furniture=furniture)
         self.rules_weight = rules_weight
 
@@ -246,17 +246,21 @@ class SRPRuleScorer(SRPScorer):
     def create(cls, furniture: bool = True) -> SRPRuleScorer:
         return cls(DEFAULT_CHECKPOINT if furniture else CLASSIC_CHECKPOINT, furniture=furniture)
 
+    def check_phrase(self, phrase: str) -> None:
+        """The SRP's check: what it can read, the blend can (the rules' half drops out where they cannot)."""
+        self.srp.check_phrase(phrase)
+
     def score(self, phrase: str, subject: np.ndarray, anchor: np.ndarray) -> np.ndarray:
         return np.exp(self.log_score(phrase, subject, anchor))
 
     def log_score(self, phrase: str, subject: np.ndarray, anchor: np.ndarray) -> np.ndarray:
-        srp = np.log(np.maximum(super().score(phrase, subject, anchor), np.finfo(np.float64).tiny))
+        srp = self.srp.log_score(phrase, subject, anchor)  # floored for a comparative phrase
         try:
             rules = self.rules.truth_log_score(phrase, subject, anchor)
         except UnknownPhraseError:
-            rules = srp
-        if is_comparative(phrase):  # each one's clearly false pairs tied, as the SRP's alone
-            srp, rules = np.maximum(srp, LOG_FLOOR), np.maximum(rules, LOG_FLOOR)
+            return srp
+        if is_comparative(phrase):  # the rules' clearly false pairs tied too, as the SRP's are
+            rules = np.maximum(rules, LOG_FLOOR)
         return (1.0 - self.rules_weight) * srp + self.rules_weight * rules
 
 

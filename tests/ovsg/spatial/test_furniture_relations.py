@@ -151,5 +151,5 @@ def test_ablating_furniture_relations_builds_the_classic_scorers() -> None:
     assert ablated.score("under", boxes(2), boxes(1))[0] < 0.05  # the bin under the desk, read the old way
     assert GroundingConfig(spatial_scorer="rules").create_spatial_scorer().furniture
     if CLASSIC_CHECKPOINT.is_file():
-        srp = GroundingConfig(ablate=("furniture_relations",)).create_spatial_scorer()
+        srp = GroundingConfig(spatial_scorer="srp", ablate=("furniture_relations",)).create_spatial_scorer()
         assert isinstance(srp, SRPScorer) and srp.checkpoint == CLASSIC_CHECKPOINT

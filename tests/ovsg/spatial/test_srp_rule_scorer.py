@@ -65,7 +65,7 @@ def test_the_pragmatic_prior_is_left_to_the_engine(scorers) -> None:
 def test_ablating_furniture_relations_builds_both_parts_classic() -> None:
     blend = GroundingConfig(ablate=("furniture_relations",)).create_spatial_scorer()
     assert isinstance(blend, SRPRuleScorer)
-    assert blend.checkpoint == CLASSIC_CHECKPOINT and not blend.rules.furniture
+    assert blend.srp.checkpoint == CLASSIC_CHECKPOINT and not blend.rules.furniture
 
 
 def test_a_weight_outside_zero_to_one_is_refused() -> None:
