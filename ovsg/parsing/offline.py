@@ -54,7 +54,7 @@ from ovsg.parsing.spelling import scene_spelling, split_compound
 from ovsg.parsing.vocabulary import SceneVocabulary
 from ovsg.query.graph import QueryEdge, QueryGraph, QueryNode, Viewpoint
 from ovsg.quoting import clip, excerpt
-from ovsg.spatial.parts import PHRASE_PARTS
+from ovsg.spatial.parts import span_part
 
 log = logging.getLogger(__name__)
 
@@ -1425,7 +1425,8 @@ class _Reader:
                 end += 2  # "the second closest one to the whiteboard"
             self.i = self._part_of_anchor_end(end)  # "closest to the foot of the bed": to the bed's foot
             side = self._part_side(end)
-            part = next((w for w in self.words[end : self.i] if w in PHRASE_PARTS), None) if side is None else None
+            # "closest to the corner of the room": to its corner ("the far side of": to the room, as before)
+            part = self.words[self.i - 2] if span_part(self.words[end : self.i]) else None
             anchor = self._anchor(attach)
             if anchor is None:
                 self.unread.append(f"'{word}' compares distances, but nothing follows to measure from")

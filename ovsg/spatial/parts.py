@@ -80,6 +80,12 @@ def phrase_part(phrase: str) -> str | None:
     it: "on the left side of the bed" is a side picked by direction, read by the spatial scorer.
     """
     words = phrase.lower().split()
-    if len(words) < 3 or words[-1] != "of" or words[0] not in _AT_WORDS or _NOT_A_PART & set(words):
+    return span_part(words) if len(words) >= 3 and words[0] in _AT_WORDS else None
+
+
+def span_part(words: list[str]) -> str | None:
+    """The part a span ending in "<part> of" names ("the corner of" -> "corner"), or None, also where a
+    direction or a distance picks the part ("the far side of", "the left end of")."""
+    if len(words) < 2 or words[-1] != "of" or _NOT_A_PART & set(words):
         return None
     return PHRASE_PARTS.get(words[-2])

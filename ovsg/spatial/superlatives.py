@@ -16,7 +16,7 @@ import numpy as np
 
 from ovsg.graph.box import centers, largest_face, sizes
 from ovsg.spatial.keywords import UnknownPhraseError
-from ovsg.spatial.parts import PHRASE_PARTS, part_distance
+from ovsg.spatial.parts import part_distance, span_part
 from ovsg.spatial.rules import proximity
 
 
@@ -59,8 +59,8 @@ def measured_part(phrase: str) -> tuple[str, str | None]:
     """A superlative phrase without the part of its anchor it measures to, and that part's geometry
     (``ovsg.spatial.parts``): "closest to the corner of" -> ("closest to", "corner"); else (phrase, None)."""
     words = phrase.lower().split()
-    if len(words) >= 4 and words[-1] == "of" and words[-3] == "the" and words[-2] in PHRASE_PARTS:
-        return " ".join(words[:-3]), PHRASE_PARTS[words[-2]]
+    if len(words) >= 4 and words[-3] == "the" and (part := span_part(words[-2:])):
+        return " ".join(words[:-3]), part
     return phrase, None
 
 

@@ -400,6 +400,10 @@ def test_viewpoints_and_collectives(parser: OfflineParser, text: str, expected: 
             "the stool closest to the corner of the room",
             "target @ stool; stool -- closest to the corner of [superlative] -- room {region}",
         ),
+        (  # a part picked by a direction or distance is measured to the whole, as before
+            "the stool closest to the far side of the room",
+            "target @ stool; stool -- closest to [superlative] -- room {region}",
+        ),
         ("the two bar stools", "target @ bar stool"),
         # a compound adjective written without its hyphen
         (
