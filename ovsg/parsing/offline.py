@@ -668,7 +668,11 @@ class _Reader:
         """
         assert self.target is not None
         # a first name that is no kind of thing in this room ("the object is an amalgamation of cabinets")
-        unknown = bool(self.object_words) and self.target.name.split()[-1] not in self.object_words
+        unknown = (
+            self.target.type == "object"
+            and bool(self.object_words)
+            and self.target.name.split()[-1] not in self.object_words
+        )
         generic = self.target.name in lx.GENERIC_NOUNS or unknown
         i = self.i
         if self._at_word(i, "its"):
