@@ -65,8 +65,8 @@ class GroundingConfig:
     #: it reads a scene written on a map ("right of the espresso machine" in the demo: east) as seen
     #: from wherever the room's objects gather, so "anchor" stays the default. The emulated protocol
     #: states its facts in the world frame and grounds in it. Ranks without an anchor ("the leftmost
-    #: chair") are read by a speaker amid the room's objects looking at the things compared, in the
-    #: "anchor" and "room" frames alike; "world" reads them on world axes.
+    #: chair", "the right wall") are read by a speaker at the room's door looking at the things compared
+    #: (``Grounder._look_at``), in the "anchor" and "room" frames alike; "world" reads them on world axes.
     frame: FrameName = "anchor"
     #: Referring expressions compare: "the mirror near the curtain" is the mirror nearer to it than the
     #: others. When set, the distance of a comparative spatial edge (near, left of, ...; see

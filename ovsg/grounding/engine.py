@@ -33,7 +33,7 @@ from ovsg.grounding.attributes import SAME_ATTRIBUTE, attribute_distances, read_
 from ovsg.grounding.config import GroundingConfig
 from ovsg.grounding.instance_features import instance_distances, instance_text
 from ovsg.grounding.reading import read_query
-from ovsg.grounding.scene_names import SceneNames
+from ovsg.grounding.scene_names import SceneNames, kind_key
 from ovsg.query.dsl import format_edge
 from ovsg.query.graph import Branch, Neighbour, QueryGraph, QueryNode, Viewpoint
 from ovsg.quoting import excerpt
@@ -65,6 +65,10 @@ BETWEEN_MIN_SHARE = 0.5
 BETWEEN_TEMPERATURE = 0.1
 #: A viewer's position and what they face closer than this (metres) give no direction.
 VIEWER_MIN_DISTANCE = 0.05
+#: Things whose mean lies within this share of their spread from the room's middle surround it (``_look_at``).
+#: On the development sets 0.3 / 0.5 / 0.8 (first tried with a viewer at the doors for these only): ScanRefer
+#: 69.9 / 69.8 / 69.6, Nr3D 71.68 / 71.68 / 71.57.
+AMID_SHARE = 0.3
 #: Scene nodes within this name distance of the best match are the kind a query node names ("the sinks").
 SAME_KIND_DISTANCE = 0.05
 #: Superlatives compare every candidate with each anchor; anchors beyond this many best name matches are ignored.
@@ -472,13 +476,32 @@ class Grounder:
         return _direction(place.get("position", middle), place.get("facing", middle))
 
     def _look_at(self, nodes: np.ndarray) -> np.ndarray | None:
-        """Where a speaker who names no viewpoint looks when ranking things ("the chair on the far left"):
-        from amid the room's objects at the things compared. None (world axes) when they are amid them.
+        """Where a speaker who names no viewpoint looks when ranking things ("the chair on the far left",
+        "the right wall"): from the room's door(s) at the things compared, or at the room's middle when
+        the things surround it (walls, the chairs round a room: their mean is within ``AMID_SHARE`` of
+        their spread from the middle). Without a door, or when the things compared are the doors, from
+        the middle at them. None (world axes) when the two places coincide.
 
-        Shapes: nodes (M,) -> (2,) unit. On the development sets at 4ac2fcd, against world axes: Nr3D
-        66.49 -> 67.57, ScanRefer 63.1 -> 64.4 (no fixed world direction suits both sets).
+        Shapes: nodes (M,) -> (2,) unit. On the development sets at 4ac2fcd, from the middle against
+        world axes: Nr3D 66.49 -> 67.57, ScanRefer 63.1 -> 64.4. Standing at the door, and reading
+        things round the middle from there (before, from the middle towards their mean, an arbitrary
+        direction for the walls of a room): Nr3D 71.57 -> 71.78, ScanRefer 69.4 -> 69.8.
         """
-        return _direction(self._room_xy, self.graph.centers[nodes, :2].mean(axis=0))
+        xy = self.graph.centers[nodes, :2]
+        middle = xy.mean(axis=0)
+        spread = float(np.sqrt(((xy - middle) ** 2).sum(axis=1).mean()))
+        if np.linalg.norm(middle - self._room_xy) < AMID_SHARE * spread:
+            middle = self._room_xy
+        doors = self._door_xy
+        from_door = _direction(doors.mean(axis=0), middle) if len(doors) else None
+        return from_door if from_door is not None else _direction(self._room_xy, middle)
+
+    @functools.cached_property
+    def _door_xy(self) -> np.ndarray:
+        """Where the room's doors stand (labels whose last word is a door: "door", "closet doors"). Shapes: (K, 2)."""
+        objects = self.graph.of_type("object") if "object" in self.graph.types else np.zeros(0, dtype=np.int64)
+        doors = [i for i in objects if kind_key((self.graph.nodes[i].text.split() or [""])[-1]) == "door"]
+        return self.graph.centers[doors, :2].reshape(-1, 2)
 
     def _in_scene(self, node: QueryNode) -> bool:
         """Whether some scene node resembles a query node's name (within ``WEAK_MATCH_DISTANCE``)."""

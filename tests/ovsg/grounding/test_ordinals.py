@@ -147,3 +147,40 @@ def test_without_a_viewpoint_ranks_are_seen_from_the_room(east_wall):
     assert Grounder(east_wall).ground("target @ chair; chair -- rightmost [superlative]")[0].node.id == 1
     world = Grounder(east_wall, GroundingConfig(frame="world"))
     assert world.ground("target @ chair; chair -- leftmost [superlative]")[0].node.id == 1
+
+
+def _washroom(encoders, doors: list[list[float]]):
+    """A 6 x 6 m room: four walls, a towel on the west wall and one on the east wall, a bed in the middle,
+    and a door at each of ``doors`` (x, y)."""
+    walls = [
+        {"id": 1, "label": "wall", "box": {"center": [0.0, 3.0, 1.2], "size": [0.1, 6.0, 2.4]}},  # west
+        {"id": 2, "label": "wall", "box": {"center": [6.0, 3.0, 1.2], "size": [0.1, 6.0, 2.4]}},  # east
+        {"id": 3, "label": "wall", "box": {"center": [3.0, 0.0, 1.2], "size": [6.0, 0.1, 2.4]}},  # south
+        {"id": 4, "label": "wall", "box": {"center": [3.0, 6.0, 1.2], "size": [6.0, 0.1, 2.4]}},  # north
+    ]
+    rest = [
+        {"id": 5, "label": "towel", "box": {"center": [0.1, 3.0, 1.2], "size": [0.05, 0.5, 0.8]}},
+        {"id": 6, "label": "towel", "box": {"center": [5.9, 3.0, 1.2], "size": [0.05, 0.5, 0.8]}},
+        {"id": 7, "label": "bed", "box": {"center": [3.0, 3.0, 0.3], "size": [2.0, 2.0, 0.6]}},
+    ]
+    for i, (x, y) in enumerate(doors):
+        rest.append({"id": 8 + i, "label": "door", "box": {"center": [x, y, 1.0], "size": [1.0, 0.1, 2.0]}})
+    doc = {"format": "ovsg-scene", "version": 1, "name": "washroom", "objects": [*walls, *rest]}
+    return parse_scene(doc, source="washroom.json").build(encoders)
+
+
+@pytest.mark.parametrize("doors, right_towel", [([[3.0, 0.1]], 6), ([[3.0, 5.9]], 5), ([], 6)])
+def test_the_right_wall_is_seen_from_the_door(encoders, doors, right_towel):
+    """Walls surround the room's middle, so no look from the middle picks one out: the speaker stands at the
+    door. Entering from the south the right wall is the east one; from the north, the west one; with no
+    door, world axes (looking north)."""
+    grounder = Grounder(_washroom(encoders, doors))
+    query = "target @ towel; towel -- on -- wall; wall -- rightmost [superlative]"
+    assert grounder.ground(query)[0].node.id == right_towel
+
+
+def test_doors_are_compared_from_the_middle_of_the_room(encoders):
+    """Two doors in the south wall: the speaker cannot stand at the doors to compare them, so looks at them
+    from the room's middle (south): the left door is the eastern one."""
+    grounder = Grounder(_washroom(encoders, [[1.5, 0.1], [4.5, 0.1]]))
+    assert grounder.ground("target @ door; door -- leftmost [superlative]")[0].node.id == 9
