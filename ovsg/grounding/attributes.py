@@ -58,8 +58,11 @@ _TABLES.close()
 COLOUR_WEIGHT = 2.0
 #: Colour differences (CIE76 delta E) below this are not told apart: peers this close get nearly the same term.
 COLOUR_FLOOR = 10.0
-#: Weight of each size or shape term.
-SIZE_WEIGHT = 2.0
+#: Weight of each size or shape term. Boxes measure size far better than mean point colours measure
+#: colour, so a size word weighs more than a colour word. On the development sets (at adf7952), 1.5 / 2
+#: / 3 / 4 / 6 / 10: Nr3D 71.68 / 71.78 / 71.89 / 72.11 / 72.22 / 72.00, ScanRefer 69.7 / 69.8 / 69.9 /
+#: 69.9 / 70.0 / 69.9 (colour at 3 with size at 6: 72.11 / 69.2).
+SIZE_WEIGHT = 6.0
 #: Box measures within this ratio are not told apart (log units).
 SIZE_FLOOR = float(np.log(1.25))
 #: Peers whose attribute term is within this of the best fit the words as well ("facing the white doors").

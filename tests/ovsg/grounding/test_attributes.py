@@ -51,6 +51,15 @@ def test_the_brownest_peer_gets_no_colour_term_and_a_colourless_one_none() -> No
     assert d.argmin() == 0
 
 
+def test_a_size_word_outweighs_a_colour_word() -> None:
+    """Boxes measure size better than mean point colours measure colour: "the big white chair" is the big
+    greyish one, not the small white one (ScanNet's mean colours are dark and shaded)."""
+    colours = np.array([WHITE, GREY], dtype=float)
+    boxes = np.stack([box(0, size=(0.4, 0.4, 0.5)), box(2, size=(0.8, 0.8, 1.0))])
+    d = attribute_distances(read_attributes(("big", "white")), boxes, colours)
+    assert d[1] < d[0]
+
+
 def test_size_words_rank_the_peers_by_their_measure() -> None:
     boxes = np.stack([box(0, size=(0.4, 0.4, 0.4)), box(1, size=(1.0, 0.6, 0.2)), box(2, size=(0.3, 0.3, 1.8))])
     colours = np.full((3, 3), np.nan)
