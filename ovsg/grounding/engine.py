@@ -499,8 +499,11 @@ class Grounder:
     @functools.cached_property
     def _door_xy(self) -> np.ndarray:
         """Where the room's doors stand (labels whose last word is a door: "door", "closet doors"). Shapes: (K, 2)."""
-        objects = self.graph.of_type("object") if "object" in self.graph.types else np.zeros(0, dtype=np.int64)
-        doors = [i for i in objects if kind_key((self.graph.nodes[i].text.split() or [""])[-1]) == "door"]
+        if "object" not in self.graph.types:
+            return np.zeros((0, 2))
+        labels = self.graph.labels("object")  # read once per distinct label, as a building has 100,000 objects
+        is_door = np.array([kind_key((text.split() or [""])[-1]) == "door" for text in labels.texts], dtype=bool)
+        doors = self.graph.of_type("object")[is_door[labels.of_node]] if len(labels.texts) else []
         return self.graph.centers[doors, :2].reshape(-1, 2)
 
     def _in_scene(self, node: QueryNode) -> bool:
