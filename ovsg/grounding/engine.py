@@ -449,12 +449,13 @@ class Grounder:
     def _viewer_look(self, viewpoint: Viewpoint | None) -> np.ndarray | None:
         """The look direction (2,) of the query's viewer, from the entities the viewpoint names.
 
-        "Facing the bed" (one entity with a known front): the viewer stands before its front.
-        Otherwise the viewer looks from where they stand (the named position, else the middle of
-        the scene) to what they face (the named entity, else the middle of the scene). A named
-        kind with several members ("facing the sinks") is placed at their mean. None when the
-        two places coincide or a named entity is not in the scene (the configured frame applies,
-        with a warning).
+        The viewer looks from where they stand (the named position, else the middle of the scene)
+        to what they face (the named entity, else the middle of the scene). A named kind with
+        several members ("facing the sinks") is placed at their mean. None when the two places
+        coincide or a named entity is not in the scene (the configured frame applies, with a
+        warning). "Facing the bed" is not read as standing before the bed's ScanNet front: on the
+        Nr3D development set that reading got 10 of the 15 such sentences right, the look from the
+        middle 12 (Nr3D 72.22 -> 72.43, 3 gained, 1 lost; ScanRefer unchanged).
         """
         if viewpoint is None:
             return None
@@ -468,9 +469,6 @@ class Grounder:
                 self.config.frame,
             )
             return None
-        faced = members.get("facing")
-        if "position" not in members and len(faced) == 1 and np.all(np.isfinite(self.graph.facing[faced[0]])):
-            return -self.graph.facing[faced[0]]
         middle = self.graph.centers[:, :2].mean(axis=0)
         place = {role: self.graph.centers[found, :2].mean(axis=0) for role, found in members.items()}
         return _direction(place.get("position", middle), place.get("facing", middle))

@@ -39,7 +39,7 @@ def bedroom(encoders):
     "view, left_lamp",
     [
         ("", 2),  # world frame: looking north (+y), west is left
-        ("view @ -> bed", 2),  # standing before the bed's front (it faces south), looking north
+        ("view @ -> bed", 2),  # from the middle of the room looking at the bed (north-west)
         ("view @ -> window", 3),  # looking east from the middle of the room: north is left
         ("view @ window -> door", 3),  # from the window to the door (south-west): the right hand points north-west
         ("view @ bed -> door", 3),  # from the bed towards the door (south): east is left
@@ -58,13 +58,16 @@ def test_left_of_is_read_in_the_viewers_frame(bedroom):
     assert (world, from_bed) == (2, 3)
 
 
-def test_viewpoint_naming_nothing_in_the_scene_keeps_the_configured_frame(bedroom):
+def test_a_viewer_facing_an_entity_looks_at_it_from_the_middle_of_the_scene(bedroom):
+    """Not from before the bed's own front (south of it, looking north): from the middle of the scene."""
     grounder = Grounder(bedroom, GroundingConfig())
     assert grounder._viewer_look(None) is None
     from ovsg.query.dsl import parse_dsl
 
     look = grounder._viewer_look(parse_dsl("target @ lamp; view @ -> bed").viewpoint)
-    np.testing.assert_allclose(look, [0.0, 1.0])
+    to_bed = bedroom.centers[0, :2] - bedroom.centers[:, :2].mean(axis=0)
+    np.testing.assert_allclose(look, to_bed / np.linalg.norm(to_bed))
+    assert abs(look[0]) > 0.05  # the middle is east of the bed's front, so not due north
 
 
 def test_a_viewpoint_the_scene_lacks_is_a_warning(bedroom, caplog):
