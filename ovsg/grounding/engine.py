@@ -496,7 +496,11 @@ class Grounder:
 
     @functools.cached_property
     def _door_xy(self) -> np.ndarray:
-        """Where the room's doors stand (labels whose last word is a door: "door", "closet doors"). Shapes: (K, 2)."""
+        """Where the room's doors stand (labels whose last word is a door: "door", "closet doors"). Shapes: (K, 2).
+
+        The scene is read as one room, as a ScanNet scan is; in a building of many rooms the doors' mean
+        is nobody's entrance, and the look is as arbitrary as the middle's was.
+        """
         if "object" not in self.graph.types:
             return np.zeros((0, 2))
         labels = self.graph.labels("object")  # read once per distinct label, as a building has 100,000 objects
