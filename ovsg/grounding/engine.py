@@ -501,12 +501,9 @@ class Grounder:
         The scene is read as one room, as a ScanNet scan is; in a building of many rooms the doors' mean
         is nobody's entrance, and the look is as arbitrary as the middle's was.
         """
-        if "object" not in self.graph.types:
-            return np.zeros((0, 2))
         labels = self.graph.labels("object")  # read once per distinct label, as a building has 100,000 objects
         is_door = np.array([kind_key((text.split() or [""])[-1]) == "door" for text in labels.texts], dtype=bool)
-        doors = self.graph.of_type("object")[is_door[labels.of_node]] if len(labels.texts) else []
-        return self.graph.centers[doors, :2].reshape(-1, 2)
+        return self.graph.centers[self.graph.of_type("object")[is_door[labels.of_node]], :2]
 
     def _in_scene(self, node: QueryNode) -> bool:
         """Whether some scene node resembles a query node's name (within ``WEAK_MATCH_DISTANCE``)."""
